@@ -4,7 +4,7 @@
 use divan::{black_box, Bencher};
 use vperf::model::fixtures::generic_car;
 use vperf::model::Road;
-use vperf::output::units::UnitSystem;
+use vperf::units::UnitSystem;
 
 fn main() {
     divan::main();

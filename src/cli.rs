@@ -1,6 +1,6 @@
 //! The command line (SPEC §1), clap definitions only.
 
-use crate::output::units::UnitSystem;
+use crate::units::UnitSystem;
 use clap::{Args, Parser, Subcommand};
 use std::path::PathBuf;
 

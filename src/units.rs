@@ -1,7 +1,10 @@
-//! Unit strings and conversions.
+//! Units: one constant per unit, the unit strings of the vehicle file and
+//! the command line, and the display units (SI or US customary) of every
+//! output column, with their labels and decimals. Values inside vperf are
+//! SI; conversion to display units happens only in [`Quantity::convert`].
 //!
 //! A dimensional value is written either as a bare number in the quantity's
-//! canonical unit (SPEC §2: kg, m, m², N·m, rpm, kW, km/h, s, kg·m², kg/m³,
+//! canonical unit (docs/vehicle-file.md: kg, m, m², N·m, rpm, kW, km/h, s, kg·m², kg/m³,
 //! m/s²) or as a string with a unit, with or without a space: `"1400 kg"`,
 //! `"1400kg"`, `"3640 lb"`. [`parse_quantity`] turns such a string into the
 //! value the core uses: SI base units, except engine speed, which stays in
@@ -15,7 +18,7 @@
 //! the metric horsepower `75 kgf·m/s` = 735.49875 W.
 //!
 //! The acceleration unit `g` is 9.81 m/s², the gravity the model uses by
-//! default (SPEC §4.1), not the standard gravity 9.80665 m/s² (0.03 % less),
+//! default (docs/model.md), not the standard gravity 9.80665 m/s² (0.03 % less),
 //! so that "0.8 g" on the command line is 0.8 of the gravity of the default
 //! calculation.
 //!
@@ -23,6 +26,7 @@
 //! unit symbols are read as a space (`N·m`, `N*m`, `lb-ft`), and `²`, `³` as
 //! `^2`, `^3`.
 
+use serde::Serialize;
 use std::f64::consts::PI;
 use std::fmt;
 
@@ -36,14 +40,17 @@ pub const FOOT: f64 = 0.3048;
 pub const MILE: f64 = 1609.344;
 /// N per pound-force, `0.45359237 kg · 9.80665 m/s²` (exact).
 pub const LBF: f64 = 4.4482216152605;
-/// W per mechanical horsepower (550 ft·lbf/s).
-pub const HP: f64 = 745.699872;
+/// W per mechanical horsepower, `550 ft · lbf / s` (exact:
+/// 745.699 871 582 270 22 W, here to the nearest f64).
+pub const HP: f64 = 745.699_871_582_270_2;
 /// W per metric horsepower (PS, 75 kgf·m/s, exact).
 pub const PS: f64 = 735.49875;
 /// m/s per mile per hour (exact: 1609.344 m / 3600 s).
 pub const MPH: f64 = 0.44704;
+/// km/h per m/s (exact).
+pub const KMH_PER_MPS: f64 = 3.6;
 /// m/s per km/h.
-pub const KMH: f64 = 1.0 / 3.6;
+pub const KMH: f64 = 1.0 / KMH_PER_MPS;
 /// m/s² per `g` in a unit string: the model's default gravity.
 pub const G: f64 = 9.81;
 
@@ -101,7 +108,7 @@ impl Kind {
         }
     }
 
-    /// The unit of a bare number (SPEC §2).
+    /// The unit of a bare number in the vehicle file.
     pub fn canonical_unit(self) -> &'static str {
         match self {
             Kind::Mass => "kg",
@@ -447,49 +454,121 @@ pub fn parse_speed(text: &str, default: SpeedUnit) -> Result<f64, UnitError> {
     parse_quantity(text, Kind::VehicleSpeed)
 }
 
-/// m/s → km/h
-pub fn mps_to_kmh(v: f64) -> f64 {
-    v * 3.6
+// ---- Display units of outputs ----
+
+/// The unit system of every output column and summary value.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, clap::ValueEnum, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum UnitSystem {
+    #[default]
+    Si,
+    Us,
 }
-/// m/s → mph
-pub fn mps_to_mph(v: f64) -> f64 {
-    v / MPH
+
+impl UnitSystem {
+    pub fn name(&self) -> &'static str {
+        match self {
+            UnitSystem::Si => "si",
+            UnitSystem::Us => "us",
+        }
+    }
 }
-/// km/h → m/s
-pub fn kmh_to_mps(v: f64) -> f64 {
-    v / 3.6
+
+/// A physical quantity of an output value; it decides the unit suffix and
+/// the conversion from SI.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Quantity {
+    /// Vehicle speed (SI value m/s; shown km/h or mph).
+    Speed,
+    /// Force (N or lbf).
+    Force,
+    /// Acceleration (m/s² or ft/s²).
+    Accel,
+    /// Reciprocal acceleration (s²/m or s²/ft).
+    InvAccel,
+    /// Time, s.
+    Time,
+    /// Distance (m or ft).
+    Distance,
+    /// Grade, stored as the fraction `G`, shown in percent.
+    Grade,
+    /// Power (W; shown kW or hp).
+    Power,
+    /// Engine speed, rpm.
+    Rpm,
+    /// A plain number without unit (gear, share, efficiency).
+    Plain,
 }
-/// mph → m/s
-pub fn mph_to_mps(v: f64) -> f64 {
-    v * MPH
-}
-/// N → lbf
-pub fn n_to_lbf(f: f64) -> f64 {
-    f / LBF
-}
-/// m → ft
-pub fn m_to_ft(x: f64) -> f64 {
-    x / FOOT
-}
-/// m/s² → ft/s²
-pub fn mps2_to_ftps2(a: f64) -> f64 {
-    a / FOOT
-}
-/// W → kW
-pub fn w_to_kw(p: f64) -> f64 {
-    p / 1e3
-}
-/// W → mechanical hp
-pub fn w_to_hp(p: f64) -> f64 {
-    p / HP
-}
-/// N·m → lbf·ft
-pub fn nm_to_lbfft(t: f64) -> f64 {
-    t / (LBF * FOOT)
-}
-/// kg → lb
-pub fn kg_to_lb(m: f64) -> f64 {
-    m / LB
+
+impl Quantity {
+    /// Unit suffix of a column or key name, e.g. `kmh` in `speed_kmh`;
+    /// empty for plain numbers.
+    pub fn suffix(&self, units: UnitSystem) -> &'static str {
+        use Quantity::*;
+        use UnitSystem::*;
+        match (self, units) {
+            (Speed, Si) => "kmh",
+            (Speed, Us) => "mph",
+            (Force, Si) => "N",
+            (Force, Us) => "lbf",
+            (Accel, Si) => "mps2",
+            (Accel, Us) => "ftps2",
+            (InvAccel, Si) => "s2pm",
+            (InvAccel, Us) => "s2pft",
+            (Time, _) => "s",
+            (Distance, Si) => "m",
+            (Distance, Us) => "ft",
+            (Grade, _) => "pct",
+            (Power, Si) => "kW",
+            (Power, Us) => "hp",
+            (Rpm, _) => "rpm",
+            (Plain, _) => "",
+        }
+    }
+
+    /// The SI value `x` in the display unit.
+    pub fn convert(&self, x: f64, units: UnitSystem) -> f64 {
+        use Quantity::*;
+        use UnitSystem::*;
+        match (self, units) {
+            (Speed, Si) => x * KMH_PER_MPS,
+            (Speed, Us) => x * 3600.0 / MILE,
+            (Force, Us) => x / LBF,
+            (Accel, Us) => x / FOOT,
+            (InvAccel, Us) => x * FOOT,
+            (Distance, Us) => x / FOOT,
+            (Grade, _) => x * 100.0,
+            (Power, Si) => x / 1000.0,
+            (Power, Us) => x / HP,
+            _ => x,
+        }
+    }
+
+    /// The display-unit value `x` back in SI (for grids and limits given in
+    /// display units).
+    pub fn to_si(&self, x: f64, units: UnitSystem) -> f64 {
+        x / self.convert(1.0, units)
+    }
+
+    /// Decimals of this quantity in CSV (fixed, so files are byte-stable).
+    pub fn decimals(&self) -> usize {
+        use Quantity::*;
+        match self {
+            Speed | Distance | Power | Grade => 2,
+            Force | Rpm => 1,
+            Accel | Time => 3,
+            InvAccel => 4,
+            Plain => 4,
+        }
+    }
+
+    /// `base_suffix`, or just `base` for plain numbers.
+    pub fn name(&self, base: &str, units: UnitSystem) -> String {
+        match self.suffix(units) {
+            "" => base.to_string(),
+            s => format!("{base}_{s}"),
+        }
+    }
 }
 
 #[cfg(test)]
@@ -594,8 +673,8 @@ mod tests {
         check("150 kW", Kind::Power, 150_000.0);
         check("150kw", Kind::Power, 150_000.0);
         check("150000 W", Kind::Power, 150_000.0);
-        // 150 × 745.699872 = 111854.9808
-        check("150 hp", Kind::Power, 111_854.980_8);
+        // 150 × 745.69987158227022 = 111854.980737340533
+        check("150 hp", Kind::Power, 111_854.980_737_340_53);
         // 100 × 735.49875 = 73549.875
         check("100 PS", Kind::Power, 73_549.875);
     }
@@ -734,24 +813,6 @@ mod tests {
     }
 
     #[test]
-    fn inverse_conversions() {
-        // 27.7777… m/s is 100 km/h; 26.8224 m/s is 60 mph
-        assert!((mps_to_kmh(100.0 / 3.6) - 100.0).abs() < 1e-12);
-        assert!((kmh_to_mps(100.0) - 27.77777777777778).abs() < 1e-12);
-        assert!((mps_to_mph(26.8224) - 60.0).abs() < 1e-12);
-        assert!((mph_to_mps(60.0) - 26.8224).abs() < 1e-12);
-        // 1000 N / 4.4482216152605 = 224.8089431 lbf
-        assert!((n_to_lbf(1000.0) - 224.80894309971047).abs() < 1e-9);
-        // 30.48 m is 100 ft; 3.41376 m/s² is 11.2 ft/s²
-        assert!((m_to_ft(30.48) - 100.0).abs() < 1e-12);
-        assert!((mps2_to_ftps2(3.41376) - 11.2).abs() < 1e-12);
-        assert_eq!(w_to_kw(150_000.0), 150.0);
-        assert!((w_to_hp(111_854.980_8) - 150.0).abs() < 1e-12);
-        assert!((nm_to_lbfft(406.7453844994201) - 300.0).abs() < 1e-12);
-        assert!((kg_to_lb(1651.0762268) - 3640.0).abs() < 1e-9);
-    }
-
-    #[test]
     fn every_listed_unit_is_accepted() {
         // The documented list and the table agree: every unit named in a
         // message is one the parser takes.
@@ -765,5 +826,47 @@ mod tests {
                 Ok(from_canonical(1.0, k))
             );
         }
+    }
+
+    #[test]
+    fn derived_constants_match_their_definitions() {
+        // 1 hp = 550 ft · lbf / s; 1 lbf = 1 lb · 9.80665 m/s²; 1 mph = 1 mi / 3600 s.
+        assert_eq!(HP, 550.0 * FOOT * LBF);
+        assert!((LBF - LB * 9.80665).abs() < 1e-15);
+        assert_eq!(MPH, MILE / 3600.0);
+        assert!((FOOT - 12.0 * INCH).abs() < 1e-16);
+        assert!((KMH * 3.6 - 1.0).abs() < 1e-16);
+    }
+
+    #[test]
+    fn conversions_round_trip_and_hand_values() {
+        // 100 km/h = 27.777… m/s; 60 mph = 26.8224 m/s exactly.
+        assert!((Quantity::Speed.convert(100.0 / 3.6, UnitSystem::Si) - 100.0).abs() < 1e-12);
+        assert!((Quantity::Speed.convert(26.8224, UnitSystem::Us) - 60.0).abs() < 1e-12);
+        assert!((Quantity::Force.convert(4.4482216152605, UnitSystem::Us) - 1.0).abs() < 1e-15);
+        assert!((Quantity::Power.convert(745.6998715822702, UnitSystem::Us) - 1.0).abs() < 1e-15);
+        for q in [
+            Quantity::Speed,
+            Quantity::Force,
+            Quantity::Accel,
+            Quantity::Distance,
+            Quantity::Power,
+        ] {
+            for u in [UnitSystem::Si, UnitSystem::Us] {
+                assert!((q.to_si(q.convert(12.5, u), u) - 12.5).abs() < 1e-12);
+            }
+        }
+        // 1000 N = 224.80894309971047 lbf; 30.48 m = 100 ft; 3.41376 m/s² = 11.2 ft/s²;
+        // 111854.98073734053 W = 150 hp; 150 kW; 0.05 is 5 %.
+        let us = UnitSystem::Us;
+        assert!((Quantity::Force.convert(1000.0, us) - 224.80894309971047).abs() < 1e-9);
+        assert!((Quantity::Distance.convert(30.48, us) - 100.0).abs() < 1e-12);
+        assert!((Quantity::Accel.convert(3.41376, us) - 11.2).abs() < 1e-12);
+        assert!((Quantity::InvAccel.convert(1.0 / 3.41376, us) - 1.0 / 11.2).abs() < 1e-12);
+        assert!((Quantity::Power.convert(111_854.980_737_340_53, us) - 150.0).abs() < 1e-12);
+        assert_eq!(Quantity::Power.convert(150_000.0, UnitSystem::Si), 150.0);
+        assert_eq!(Quantity::Grade.convert(0.05, us), 5.0);
+        assert_eq!(Quantity::Speed.name("speed", UnitSystem::Us), "speed_mph");
+        assert_eq!(Quantity::Plain.name("gear", UnitSystem::Us), "gear");
     }
 }

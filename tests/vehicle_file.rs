@@ -1051,7 +1051,8 @@ fn torque_unit_and_motor_units() {
             body,
         )
     };
-    // 300 lbf·ft = 406.7453845 N·m; 200 hp = 149139.9744 W; 250 PS = 183874.6875 W
+    // 300 lbf·ft = 406.7453845 N·m; 200 hp = 200 × 550 ft·lbf/s = 149139.974316 W;
+    // 250 PS = 183874.6875 W
     let v = ok(&motor(
         "peak_torque = \"300 lbf ft\"\npeak_power = \"200 hp\"\nmax_speed = \"1571 rad/s\"",
     ));
@@ -1066,7 +1067,7 @@ fn torque_unit_and_motor_units() {
         panic!()
     };
     assert!(close(peak_torque, 406.7453844994201));
-    assert!(close(peak_power, 149_139.974_4));
+    assert!(close(peak_power, 149_139.974_316_454));
     // 1571 rad/s × 60 / 2π = 15001.8604 rpm
     assert!(close(
         m.max_speed,

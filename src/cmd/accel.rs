@@ -41,8 +41,8 @@ use crate::model::surface::{self, MagicFormula};
 use crate::model::vehicle::Drive;
 use crate::model::{Road, Vehicle};
 use crate::output::report::{Cell, Column, Report, Summary, Table};
-use crate::output::units::{Quantity, UnitSystem, M_PER_FT};
 use crate::units::{self, Kind};
+use crate::units::{Quantity, UnitSystem, FOOT};
 use anyhow::Result;
 use serde_json::{json, Value};
 use std::borrow::Cow;
@@ -292,7 +292,7 @@ fn speed_mark(text: &str, u: UnitSystem) -> Result<Mark, units::UnitError> {
 /// with `--units us`; with a unit, any length.
 fn distance_option(option: &str, text: &str, u: UnitSystem) -> Result<Mark> {
     let (si, label) = match (text.trim().parse::<f64>(), u) {
-        (Ok(x), UnitSystem::Us) => (x * M_PER_FT, x),
+        (Ok(x), UnitSystem::Us) => (x * FOOT, x),
         (Ok(x), UnitSystem::Si) => (x, x),
         (Err(_), _) => {
             let si = units::parse_quantity(text, Kind::Length).map_err(|e| usage(option, e))?;

@@ -9,8 +9,8 @@ use crate::diagram;
 use crate::model::braking::{BrakeOptions, BrakeResult};
 use crate::model::{Road, Vehicle};
 use crate::output::report::{Cell, Column, Report, Summary, Table};
-use crate::output::units::{Quantity, UnitSystem};
 use crate::units::{self, Kind};
+use crate::units::{Quantity, UnitSystem};
 use anyhow::Result;
 use serde_json::Value;
 

@@ -6,7 +6,7 @@ use crate::cli::GradeArgs;
 use crate::diagram;
 use crate::model::{Road, Vehicle};
 use crate::output::report::{Cell, Column, Report, Summary, Table};
-use crate::output::units::{Quantity, UnitSystem};
+use crate::units::{Quantity, UnitSystem};
 use anyhow::Result;
 use serde_json::Value;
 

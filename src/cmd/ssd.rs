@@ -8,8 +8,8 @@ use crate::diagram;
 use crate::model::ssd::{self, SsdParams, SsdUnits};
 use crate::model::{Road, Vehicle};
 use crate::output::report::{Cell, Column, Report, Summary, Table};
-use crate::output::units::{Quantity, UnitSystem, M_PER_FT, M_PER_MI};
 use crate::units::{self, Kind};
+use crate::units::{Quantity, UnitSystem, FOOT, MILE};
 use anyhow::Result;
 
 pub fn run(args: &SsdArgs) -> Result<()> {
@@ -53,7 +53,7 @@ fn params(args: &SsdArgs, u: UnitSystem) -> Result<SsdParams> {
                 let si = units::parse_quantity(d, Kind::Acceleration)
                     .map_err(|e| UsageError(format!("--decel: {e}")))?;
                 if u == UnitSystem::Us {
-                    si / M_PER_FT
+                    si / FOOT
                 } else {
                     si
                 }
@@ -115,7 +115,7 @@ pub fn build(
 ) -> Report {
     let to_mps = match p.units {
         SsdUnits::Metric => 1.0 / 3.6,
-        SsdUnits::Us => M_PER_MI / 3600.0,
+        SsdUnits::Us => MILE / 3600.0,
     };
     let mut columns = vec![
         Column::display("speed", Quantity::Speed, 1),

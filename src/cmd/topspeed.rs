@@ -5,7 +5,7 @@ use crate::cli::TopspeedArgs;
 use crate::diagram;
 use crate::model::{Road, Vehicle};
 use crate::output::report::{Cell, Column, Report, Summary, Table};
-use crate::output::units::{Quantity, UnitSystem};
+use crate::units::{Quantity, UnitSystem};
 use anyhow::Result;
 use serde_json::Value;
 

@@ -9,7 +9,7 @@ use crate::cli::TractionArgs;
 use crate::diagram;
 use crate::model::Vehicle;
 use crate::output::report::{Cell, Column, Report, Summary, Table};
-use crate::output::units::{Quantity, UnitSystem};
+use crate::units::{Quantity, UnitSystem};
 use anyhow::Result;
 
 pub fn run(args: &TractionArgs) -> Result<()> {

@@ -17,7 +17,7 @@ use crate::diagram;
 use crate::model::surface::{self, MagicFormula, SURFACES};
 use crate::model::tyre_fit::{fit_magic_formula, fit_magic_formula_with_slope, MAX_ITERATIONS};
 use crate::output::report::{Cell, Column, Report, Summary, Table};
-use crate::output::units::UnitSystem;
+use crate::units::UnitSystem;
 use crate::usage;
 use anyhow::{Context, Result};
 use serde_json::{json, Value};

@@ -9,7 +9,7 @@ use super::{
 };
 use crate::output::plot::{Chart, Colour, Figure, Marker, Series, Style};
 use crate::output::report::{Cell, Report};
-use crate::output::units::Quantity;
+use crate::units::Quantity;
 
 /// Rows of the time series as (time, speed, gear) in display units.
 fn run_rows(report: &Report) -> Vec<(f64, f64, usize)> {
@@ -228,8 +228,8 @@ pub fn default_mark(report: &Report) -> Option<f64> {
         .filter_map(|m| m[key.as_str()].as_f64())
         .collect();
     let preferred = match u {
-        crate::output::units::UnitSystem::Si => 100.0,
-        crate::output::units::UnitSystem::Us => 60.0,
+        crate::units::UnitSystem::Si => 100.0,
+        crate::units::UnitSystem::Us => 60.0,
     };
     if reached.contains(&preferred) {
         Some(preferred)
@@ -245,7 +245,7 @@ mod tests {
     use super::*;
     use crate::model::fixtures::generic_car;
     use crate::model::Road;
-    use crate::output::units::UnitSystem;
+    use crate::units::UnitSystem;
 
     fn conditions() -> Conditions {
         Conditions {

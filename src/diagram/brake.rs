@@ -20,7 +20,7 @@ use crate::model::braking::{BrakeOptions, LockUp};
 use crate::model::{Road, Vehicle};
 use crate::output::plot::{Chart, Colour, Figure, Line, Marker, Series, Style};
 use crate::output::report::Report;
-use crate::output::units::{Quantity, UnitSystem};
+use crate::units::{Quantity, UnitSystem};
 
 /// Points of the ideal parabola.
 const PARABOLA_STEPS: usize = 120;

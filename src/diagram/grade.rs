@@ -8,7 +8,7 @@ use super::{
 };
 use crate::output::plot::{Chart, Colour, Figure, Marker, Series, Style};
 use crate::output::report::Report;
-use crate::output::units::Quantity;
+use crate::units::Quantity;
 
 /// The figure of a `grade` report.
 pub fn figure(report: &Report, c: &Conditions) -> Figure {
@@ -67,7 +67,7 @@ mod tests {
     use crate::cmd;
     use crate::model::fixtures::generic_car;
     use crate::model::Road;
-    use crate::output::units::UnitSystem;
+    use crate::units::UnitSystem;
 
     #[test]
     fn gears_in_percent_and_the_best_grade_marked_at_the_summary() {

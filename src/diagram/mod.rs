@@ -25,7 +25,7 @@ pub mod tyre;
 
 use crate::output::plot::{Chart, Colour, Marker, Note, Series, Style};
 use crate::output::report::{Cell, Report};
-use crate::output::units::{Quantity, UnitSystem};
+use crate::units::{Quantity, UnitSystem};
 
 /// Grey of the envelope drawn under the gear curves (the best gear at each
 /// speed), light enough that the gear colours stay exact on top of it.

@@ -11,7 +11,7 @@ use super::{axis, column, columns_like, grade_text, points_of, title, trimmed, u
 use crate::model::ssd::SsdParams;
 use crate::output::plot::{Chart, Colour, Figure, Marker, Series, Style};
 use crate::output::report::Report;
-use crate::output::units::Quantity;
+use crate::units::Quantity;
 
 /// The figure of an `ssd` report with AASHTO parameters `p`; `grades` are
 /// the `--grades` of its `ssd_<g>pct` columns, in column order, and
@@ -103,7 +103,7 @@ mod tests {
     use crate::cmd;
     use crate::model::fixtures::generic_car;
     use crate::model::Road;
-    use crate::output::units::UnitSystem;
+    use crate::units::UnitSystem;
 
     #[test]
     fn design_steps_cover_the_calculated_curve_and_grades_are_labelled() {

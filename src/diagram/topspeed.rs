@@ -11,7 +11,7 @@ use super::{axis, round_up, summary_number, title, trimmed, unit, Conditions, RE
 use crate::model::{Road, Vehicle};
 use crate::output::plot::{Chart, Figure, Series, Style};
 use crate::output::report::Report;
-use crate::output::units::Quantity;
+use crate::units::Quantity;
 
 /// Points per gear curve and per power-required curve.
 const SAMPLES: usize = 240;
@@ -111,7 +111,7 @@ mod tests {
     use super::*;
     use crate::cmd;
     use crate::model::fixtures::generic_car;
-    use crate::output::units::UnitSystem;
+    use crate::units::UnitSystem;
 
     #[test]
     fn gear_power_is_force_times_speed_and_the_top_speed_meets_the_requirement() {

@@ -10,7 +10,7 @@ use super::{
 use crate::model::{Road, Vehicle};
 use crate::output::plot::{Chart, Figure, Note, Series, Style};
 use crate::output::report::Report;
-use crate::output::units::Quantity;
+use crate::units::Quantity;
 
 /// The figure of a `traction` report; `grades` are the `--grades` of its
 /// resistance columns, in column order, and `road` the run's road (its
@@ -147,7 +147,7 @@ mod tests {
     use crate::cmd;
     use crate::model::fixtures::generic_car;
     use crate::output::plot::Colour;
-    use crate::output::units::UnitSystem;
+    use crate::units::UnitSystem;
 
     fn conditions(road: &Road) -> Conditions {
         Conditions {

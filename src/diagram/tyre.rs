@@ -78,7 +78,7 @@ pub fn figure(report: &Report) -> Figure {
 mod tests {
     use super::*;
     use crate::model::surface::SURFACES;
-    use crate::output::units::UnitSystem;
+    use crate::units::UnitSystem;
 
     #[test]
     fn one_curve_per_surface_with_its_peak_at_d() {

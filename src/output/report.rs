@@ -1,7 +1,7 @@
 //! A command's result as one value: summary and table, SI inside, written as
 //! CSV (fixed decimals per column) or JSON (full precision).
 
-use super::units::{Quantity, UnitSystem};
+use crate::units::{Quantity, UnitSystem};
 use serde::ser::{Serialize, SerializeMap, SerializeSeq, Serializer};
 use serde_json::{json, Map, Value};
 use std::io::{self, Write};
