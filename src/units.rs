@@ -14,11 +14,10 @@
 //! pound (0.45359237 kg) and yard (0.9144 m) of 1959, hence the inch, foot
 //! and statute mile; the pound-force `lbf = lb · g_n` with the standard
 //! gravity g_n = 9.80665 m/s²; the mechanical horsepower `550 ft·lbf/s`
-//! (745.69987158227 W, here to the 745.699872 W customary in data sheets) and
-//! the metric horsepower `75 kgf·m/s` = 735.49875 W.
+//! = 745.699 871 582 270 22 W and the metric horsepower `75 kgf·m/s` = 735.49875 W.
 //!
 //! The acceleration unit `g` is 9.81 m/s², the gravity the model uses by
-//! default (docs/model.md), not the standard gravity 9.80665 m/s² (0.03 % less),
+//! default (docs/model.md §1), not the standard gravity 9.80665 m/s² (0.03 % less),
 //! so that "0.8 g" on the command line is 0.8 of the gravity of the default
 //! calculation.
 //!
