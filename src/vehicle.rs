@@ -1,4 +1,4 @@
-//! The vehicle file (SPEC §2): TOML text → [`model::Vehicle`].
+//! The vehicle file (docs/vehicle-file.md): TOML text → [`model::Vehicle`].
 //!
 //! Reading goes in five steps, each with its own errors:
 //! 1. the bytes must be UTF-8 ([`load`] only),
@@ -10,7 +10,7 @@
 //! 4. the serde schema (`schema`) rejects unknown keys and misplaced
 //!    tables,
 //! 5. `resolve` reads every value with its unit, applies the defaults and
-//!    checks every rule of SPEC §2, building the SI [`model::Vehicle`].
+//!    checks every rule of docs/vehicle-file.md, building the SI [`model::Vehicle`].
 //!
 //! Every error is one sentence: `file:line: toml.path: what was expected,
 //! found what`. The reference of every key is `docs/vehicle-file.md`.
@@ -72,7 +72,7 @@ pub enum VehicleError {
 }
 
 impl VehicleError {
-    /// 1 for an I/O failure, 2 for an invalid file or override (SPEC §1).
+    /// 1 for an I/O failure, 2 for an invalid file or override.
     pub fn exit_status(&self) -> i32 {
         match self {
             VehicleError::Io { .. } => 1,
@@ -208,15 +208,17 @@ pub fn parse(
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let mut src = source::Source::new(text.to_string(), origin);
     // The file alone first, so that its own syntax errors are reported as
-    // its own, before any override is written in.
-    src.document()?;
+    // its own, before any override is written in. Each parse keeps the
+    // spans, and the last one is also what the schema is read from: the
+    // text is parsed once, plus once per override.
+    let mut doc = src.document()?;
     for ov in overrides {
-        src.apply(ov)?;
+        src.apply(ov, &doc)?;
+        doc = src.document()?;
     }
-    let doc = src.document()?;
     let index = source::Index::build(&doc);
     let file: schema::File =
-        toml::from_str(&src.text).map_err(|e| schema::error(&e, &src, &index))?;
+        toml_edit::de::from_document(doc).map_err(|e| schema::error(&e, &src, &index))?;
     let ctx = resolve::Ctx {
         src: &src,
         index: &index,

@@ -1,5 +1,5 @@
 //! From the schema to [`model::Vehicle`]: every value read with its unit,
-//! the SPEC §2 defaults applied and every rule checked, each failure one
+//! the defaults of docs/vehicle-file.md applied and every rule checked, each failure one
 //! sentence naming the TOML path and its line.
 
 use super::curve::torque_curve;

@@ -1,4 +1,4 @@
-//! The serde schema of the vehicle file (SPEC §2): every table and key, and
+//! The serde schema of the vehicle file (docs/vehicle-file.md): every table and key, and
 //! nothing else (`deny_unknown_fields` everywhere, so a typo is an error).
 //!
 //! Values are kept as raw [`toml::Value`]s: a dimensional value may be a
@@ -124,7 +124,7 @@ pub(crate) struct Environment {
 
 /// A serde error (an unknown key, a value where a table belongs) as one
 /// sentence with the TOML path and line.
-pub(crate) fn error(e: &toml::de::Error, src: &Source, index: &Index) -> VehicleError {
+pub(crate) fn error(e: &toml_edit::de::Error, src: &Source, index: &Index) -> VehicleError {
     let pos = e.span().map(|s| s.start);
     let path = pos.and_then(|p| index.path_at(p)).unwrap_or("").to_string();
     let raw = e.message().trim().trim_end_matches('.');

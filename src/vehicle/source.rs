@@ -119,9 +119,8 @@ impl Source {
         self.text.replace_range(range, new);
     }
 
-    /// Writes one override into `text`.
-    pub fn apply(&mut self, ov: &Override) -> Result<(), VehicleError> {
-        let doc = self.document()?;
+    /// Writes one override into `text`; `doc` is `text` parsed.
+    pub fn apply(&mut self, ov: &Override, doc: &ImDocument<String>) -> Result<(), VehicleError> {
         let fail = |message: String| VehicleError::Invalid {
             at: Location {
                 origin: self.origin.clone(),
@@ -225,7 +224,6 @@ impl Source {
                 }
             },
         };
-        drop(doc);
         self.splice(range, &new, written, &ov.key);
         Ok(())
     }

@@ -66,7 +66,7 @@ impl TyreSize {
         }
     }
 
-    /// Unloaded radius `r = rim/2 + width · aspect`, m (SPEC §4.3). The
+    /// Unloaded radius `r = rim/2 + width · aspect`, m (docs/model.md §3). The
     /// loaded, rolling radius is a few percent smaller; give
     /// `rolling_radius` where it is known.
     pub fn unloaded_radius(&self) -> f64 {
