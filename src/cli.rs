@@ -1,4 +1,4 @@
-//! The command line (SPEC §1), clap definitions only.
+//! The command line: clap definitions only.
 
 use crate::units::UnitSystem;
 use clap::{Args, Parser, Subcommand};
@@ -275,7 +275,7 @@ pub struct AccelArgs {
 /// The tyre model of an acceleration run.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum TyreModel {
-    /// The quasi-static run (SPEC §4.6): tractive force capped by the adhesion limit.
+    /// The quasi-static run (docs/model.md §11): tractive force capped by the adhesion limit.
     QuasiStatic,
     /// The two-axle tyre-slip model (docs/model.md §12).
     Slip,

@@ -7,6 +7,11 @@
 //! - [`diagram`]: each command's diagram as a plot figure.
 //! - [`examples`]: the bundled example vehicles.
 //! - [`csvdiff`]: comparing two CSV tables within their rounding (`vperf diff`).
+//! - [`error`]: the error of a run and its exit status.
+
+// First, so that its `usage!` macro is in scope in every module below.
+#[macro_use]
+pub mod error;
 
 pub mod cli;
 pub mod cmd;
@@ -18,16 +23,4 @@ pub mod output;
 pub mod units;
 pub mod vehicle;
 
-/// Exit status of a failed run (SPEC §1): 2 for an invalid invocation or
-/// vehicle file, 1 for anything else (I/O, plots).
-pub fn exit_status(e: &anyhow::Error) -> u8 {
-    for cause in e.chain() {
-        if cause.is::<cmd::UsageError>() {
-            return 2;
-        }
-        if let Some(v) = cause.downcast_ref::<vehicle::VehicleError>() {
-            return if v.exit_status() == 2 { 2 } else { 1 };
-        }
-    }
-    1
-}
+pub use error::{Error, Result};

@@ -5,7 +5,7 @@ use std::process::ExitCode;
 use vperf::cli::{Cli, Command};
 use vperf::cmd;
 
-fn run(cli: &Cli) -> anyhow::Result<()> {
+fn run(cli: &Cli) -> vperf::Result<()> {
     match &cli.command {
         Command::Traction(a) => cmd::traction::run(a),
         Command::Topspeed(a) => cmd::topspeed::run(a),
@@ -27,11 +27,10 @@ fn main() -> ExitCode {
     match run(&cli) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            // `vperf diff` has printed its own report of the differences.
-            if !e.is::<cmd::diff::Differences>() {
-                eprintln!("vperf: error: {e:#}");
+            if !e.is_reported() {
+                eprintln!("vperf: error: {e}");
             }
-            ExitCode::from(vperf::exit_status(&e))
+            ExitCode::from(e.exit_status())
         }
     }
 }

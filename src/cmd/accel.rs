@@ -1,4 +1,4 @@
-//! `vperf accel`: the full-throttle acceleration run (SPEC §3, §4.6).
+//! `vperf accel`: the full-throttle acceleration run (docs/model.md §11).
 //!
 //! Rows of the time series at `--every`: `time_s, speed_kmh, distance_m,
 //! gear, engine_rpm, accel_mps2, traction_N, resistance_N`, the last row
@@ -27,7 +27,7 @@
 //! valid question whose answer is "it cannot": exit 0, no rows, null times,
 //! the reason as a note on stderr (docs/model.md, Acceleration).
 
-use super::{emit, load_vehicle, road, speed_grid, speed_unit, UsageError};
+use super::{emit, load_vehicle, road, speed_grid, speed_unit};
 use crate::cli::{AccelArgs, RoadArgs, TyreModel};
 use crate::diagram;
 use crate::model::accel::{
@@ -43,15 +43,15 @@ use crate::model::{Road, Vehicle};
 use crate::output::report::{Cell, Column, Report, Summary, Table};
 use crate::units::{self, Kind};
 use crate::units::{Quantity, UnitSystem, FOOT};
-use anyhow::Result;
+use crate::{Error, Result};
 use serde_json::{json, Value};
 use std::borrow::Cow;
 
-/// Default speed marks of `time_to_speed` in display units (SPEC §3).
+/// Default speed marks of `time_to_speed` in display units.
 const MARKS_KMH: [f64; 4] = [50.0, 100.0, 150.0, 200.0];
 const MARKS_MPH: [f64; 4] = [30.0, 60.0, 100.0, 150.0];
 /// Distance marks of `time_to_distance` in display units: SI 100 m, the
-/// quarter mile and 1000 m (SPEC §3); US the drag-strip distances, the
+/// quarter mile and 1000 m; US the drag-strip distances, the
 /// eighth mile (660 ft), NHRA's 1000 ft and the quarter mile (1320 ft).
 const DISTANCES_M: [f64; 3] = [100.0, QUARTER_MILE, 1000.0];
 const DISTANCES_FT: [f64; 3] = [660.0, 1000.0, 1320.0];
@@ -262,8 +262,8 @@ fn run_keys(s: &mut Summary, plan: &Plan, speed_key: &str) {
         );
 }
 
-fn usage(option: &str, e: impl std::fmt::Display) -> UsageError {
-    UsageError(format!("{option}: {e}"))
+fn usage(option: &str, e: impl std::fmt::Display) -> Error {
+    Error::Usage(format!("{option}: {e}"))
 }
 
 // Values parsed from text are always finite (`units` rejects NaN and
@@ -345,7 +345,7 @@ fn trimmed(x: f64, decimals: usize) -> String {
 }
 
 /// The command line turned into a checked [`Plan`]; every invalid value is a
-/// [`UsageError`] naming its option.
+/// usage error naming its option.
 pub fn options(args: &AccelArgs, u: UnitSystem) -> Result<Plan> {
     let mut p = Plan::new(u);
     p.curves = args.curves;
@@ -553,7 +553,7 @@ fn check_gear(v: &Vehicle, plan: &Plan) -> Result<()> {
 }
 
 /// An error of the core that is the user's to fix, with the option named.
-fn usage_of(e: &AccelError, v: &Vehicle) -> UsageError {
+fn usage_of(e: &AccelError, v: &Vehicle) -> Error {
     match e {
         AccelError::InvalidOption { name, .. } => {
             let option = match *name {
@@ -572,7 +572,7 @@ fn usage_of(e: &AccelError, v: &Vehicle) -> UsageError {
         AccelError::CannotMoveOff { .. }
         | AccelError::NoAcceleration { .. }
         | AccelError::InvalidVehicle
-        | AccelError::NonFinite { .. } => UsageError(format!("{}: {e}", v.name)),
+        | AccelError::NonFinite { .. } => Error::Usage(format!("{}: {e}", v.name)),
     }
 }
 
@@ -1198,7 +1198,7 @@ mod tests {
         ] {
             let e = plan(bad).unwrap_err();
             assert!(
-                e.is::<UsageError>() && e.to_string().starts_with(bad[0]),
+                e.exit_status() == 2 && e.to_string().starts_with(bad[0]),
                 "{e}"
             );
         }

@@ -1,9 +1,9 @@
-//! `vperf brake`: a stop on the chosen surface and grade (SPEC §3, §4.8):
+//! `vperf brake`: a stop on the chosen surface and grade (docs/model.md §9):
 //! lock-up, braking efficiency, deceleration, braking and stopping
 //! distance, and rows on a speed grid; `--curves` writes the brake-force
 //! distribution table behind the classic diagram instead.
 
-use super::{emit, load_vehicle, road, speed_grid, speed_unit, UsageError};
+use super::{emit, load_vehicle, road, speed_grid, speed_unit};
 use crate::cli::BrakeArgs;
 use crate::diagram;
 use crate::model::braking::{BrakeOptions, BrakeResult};
@@ -11,7 +11,7 @@ use crate::model::{Road, Vehicle};
 use crate::output::report::{Cell, Column, Report, Summary, Table};
 use crate::units::{self, Kind};
 use crate::units::{Quantity, UnitSystem};
-use anyhow::Result;
+use crate::{Error, Result};
 use serde_json::Value;
 
 /// Rows of the brake-force distribution table.
@@ -46,10 +46,10 @@ pub fn run(args: &BrakeArgs) -> Result<()> {
 /// The stop's options from the command line, checked.
 pub fn options(args: &BrakeArgs, u: UnitSystem) -> Result<BrakeOptions> {
     let speed = |name: &str, s: &str| {
-        units::parse_speed(s, speed_unit(u)).map_err(|e| UsageError(format!("{name}: {e}")))
+        units::parse_speed(s, speed_unit(u)).map_err(|e| Error::Usage(format!("{name}: {e}")))
     };
     let time = |name: &str, s: &str| {
-        units::parse_quantity(s, Kind::Time).map_err(|e| UsageError(format!("{name}: {e}")))
+        units::parse_quantity(s, Kind::Time).map_err(|e| Error::Usage(format!("{name}: {e}")))
     };
     let from = speed("--from", &args.from)?;
     let to = speed("--to", &args.to)?;
@@ -159,7 +159,7 @@ pub fn build(
 pub fn curves(v: &Vehicle, road: &Road, opts: &BrakeOptions, u: UnitSystem) -> Result<Report> {
     let d = v
         .brake_force_diagram(road, opts.from, road.mu, CURVE_STEPS)
-        .map_err(|e| UsageError(e.to_string()))?;
+        .map_err(|e| Error::Usage(e.to_string()))?;
     let mut table = Table::new(vec![
         Column::plain("adhesion_used", 4),
         Column::new("decel", Quantity::Accel),

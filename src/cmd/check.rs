@@ -5,7 +5,8 @@
 use super::load_with;
 use crate::cli::CheckArgs;
 use crate::output::write;
-use anyhow::{Context, Result};
+use crate::Result;
+use anyhow::Context;
 
 pub fn run(args: &CheckArgs) -> Result<()> {
     let loaded = load_with(&args.vehicle, &args.set)?;
@@ -22,5 +23,6 @@ pub fn run(args: &CheckArgs) -> Result<()> {
             v.transmission.drive.name()
         )
     })
-    .context("cannot write to standard output")
+    .context("cannot write to standard output")?;
+    Ok(())
 }

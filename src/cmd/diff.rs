@@ -5,33 +5,21 @@
 //! Exit status: 0 equal within the tolerance, 1 different (report on
 //! standard output), 2 invalid invocation. An input that cannot be read
 //! (missing, not UTF-8) is a file named on the command line that cannot be
-//! used, so it is an invalid invocation (SPEC §1: 2), like an invalid vehicle
+//! used, so it is an invalid invocation (exit status 2), like an invalid vehicle
 //! file; so are a table that is not CSV and tables with different headers,
 //! which cannot be compared. Status 1 therefore always means "compared, and
 //! they differ".
 
-use super::UsageError;
 use crate::cli::DiffArgs;
 use crate::csvdiff::{self, DiffError, Side, Tolerance};
 use crate::output::write;
-use anyhow::{Context, Result};
+use crate::{Error, Result};
+use anyhow::Context;
 use std::io::Read;
 use std::path::Path;
 
 /// Differences listed before the rest are only counted.
 const LISTED: usize = 10;
-
-/// The tables differ; the report has been printed (exit status 1).
-#[derive(Debug)]
-pub struct Differences(pub usize);
-
-impl std::fmt::Display for Differences {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "the tables differ in {} places", self.0)
-    }
-}
-
-impl std::error::Error for Differences {}
 
 pub fn run(args: &DiffArgs) -> Result<()> {
     let tol = tolerance(args)?;
@@ -42,11 +30,11 @@ pub fn run(args: &DiffArgs) -> Result<()> {
     let right = read(&args.actual)?;
     let (ln, rn) = (name(&args.expected), name(&args.actual));
     let comparison = csvdiff::compare(&left, &right, &tol).map_err(|e| match e {
-        DiffError::Csv { side, message } => UsageError(format!(
+        DiffError::Csv { side, message } => Error::Usage(format!(
             "{}: not a valid CSV table: {message}",
             pick(side, &ln, &rn)
         )),
-        DiffError::Empty { side } => UsageError(format!(
+        DiffError::Empty { side } => Error::Usage(format!(
             "{}: empty, expected a CSV header row",
             pick(side, &ln, &rn)
         )),
@@ -54,7 +42,7 @@ pub fn run(args: &DiffArgs) -> Result<()> {
             column,
             left,
             right,
-        } => UsageError(format!(
+        } => Error::Usage(format!(
             "the headers differ at column {column}: {} in {ln}, {} in {rn}; tables with different columns cannot be compared",
             left.map_or("no column".to_string(), |c| format!("`{c}`")),
             right.map_or("no column".to_string(), |c| format!("`{c}`")),
@@ -68,7 +56,7 @@ pub fn run(args: &DiffArgs) -> Result<()> {
         write::stdout(|w| w.write_all(report.as_bytes()))
             .context("cannot write to standard output")?;
     }
-    Err(Differences(comparison.differences.len()).into())
+    Err(Error::Differences(comparison.differences.len()))
 }
 
 /// `--rel` and `--abs`, checked.
@@ -112,10 +100,10 @@ fn read(path: &Path) -> Result<String> {
         std::io::stdin()
             .read_to_string(&mut s)
             .map(|_| s)
-            .map_err(|e| UsageError(format!("cannot read the table from standard input: {e}")))?
+            .map_err(|e| Error::Usage(format!("cannot read the table from standard input: {e}")))?
     } else {
         std::fs::read_to_string(path)
-            .map_err(|e| UsageError(format!("cannot read {}: {e}", path.display())))?
+            .map_err(|e| Error::Usage(format!("cannot read {}: {e}", path.display())))?
     };
     Ok(text)
 }

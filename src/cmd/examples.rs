@@ -3,7 +3,8 @@
 use crate::cli::ExamplesArgs;
 use crate::examples::{find, names, EXAMPLES};
 use crate::output::write;
-use anyhow::{Context, Result};
+use crate::Result;
+use anyhow::Context;
 
 pub fn run(args: &ExamplesArgs) -> Result<()> {
     match &args.name {
@@ -22,5 +23,6 @@ pub fn run(args: &ExamplesArgs) -> Result<()> {
             ),
         },
     }
-    .context("cannot write to standard output")
+    .context("cannot write to standard output")?;
+    Ok(())
 }

@@ -1,5 +1,5 @@
 //! `vperf grade`: gradeability per gear on a speed grid, the best grade and
-//! the start-ability from rest (SPEC §3, §4.7).
+//! the start-ability from rest (docs/model.md §7).
 
 use super::{emit, load_vehicle, road, speed_grid};
 use crate::cli::GradeArgs;
@@ -7,7 +7,7 @@ use crate::diagram;
 use crate::model::{Road, Vehicle};
 use crate::output::report::{Cell, Column, Report, Summary, Table};
 use crate::units::{Quantity, UnitSystem};
-use anyhow::Result;
+use crate::Result;
 use serde_json::Value;
 
 pub fn run(args: &GradeArgs) -> Result<()> {

@@ -23,27 +23,10 @@ use crate::output::write;
 use crate::units;
 use crate::units::{Quantity, UnitSystem};
 use crate::vehicle::{self, Override};
-use anyhow::{anyhow, Context, Result};
+use crate::{Error, Result};
+use anyhow::{anyhow, Context};
 use std::io::Read;
 use std::path::{Path, PathBuf};
-
-/// An invalid invocation: exit status 2 (SPEC §1).
-#[derive(Debug)]
-pub struct UsageError(pub String);
-
-impl std::fmt::Display for UsageError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(&self.0)
-    }
-}
-
-impl std::error::Error for UsageError {}
-
-/// `Err(UsageError)` with a formatted message.
-#[macro_export]
-macro_rules! usage {
-    ($($t:tt)*) => { return Err($crate::cmd::UsageError(format!($($t)*)).into()) };
-}
 
 /// The vehicle of a run and the stem its batch outputs are named by.
 pub struct Loaded {
@@ -61,7 +44,7 @@ pub fn load_vehicle(arg: &str, out: &OutputArgs) -> Result<Loaded> {
 pub fn load_with(arg: &str, set: &[String]) -> Result<Loaded> {
     let overrides = set
         .iter()
-        .map(|s| Override::parse(s).map_err(|e| UsageError(e.to_string())))
+        .map(|s| Override::parse(s).map_err(|e| Error::Usage(e.to_string())))
         .collect::<Result<Vec<_>, _>>()?;
     let path = Path::new(arg);
     if arg == "-" {
@@ -127,12 +110,12 @@ pub fn road(args: &RoadArgs, units_out: UnitSystem) -> Result<Road> {
         }
     };
     let grade = match &args.grade {
-        Some(g) => units::parse_grade(g).map_err(|e| UsageError(format!("--grade: {e}")))?,
+        Some(g) => units::parse_grade(g).map_err(|e| Error::Usage(format!("--grade: {e}")))?,
         None => 0.0,
     };
     let wind = match &args.wind {
         Some(w) => units::parse_speed(w, speed_unit(units_out))
-            .map_err(|e| UsageError(format!("--wind: {e}")))?,
+            .map_err(|e| Error::Usage(format!("--wind: {e}")))?,
         None => 0.0,
     };
     Ok(Road { grade, mu, wind })
@@ -150,7 +133,7 @@ pub fn speed_unit(u: UnitSystem) -> units::SpeedUnit {
 pub fn grade_list(option: &str, list: &str) -> Result<Vec<f64>> {
     let grades: Vec<f64> = list
         .split(',')
-        .map(|s| units::parse_grade(s.trim()).map_err(|e| UsageError(format!("{option}: {e}"))))
+        .map(|s| units::parse_grade(s.trim()).map_err(|e| Error::Usage(format!("{option}: {e}"))))
         .collect::<Result<_, _>>()?;
     // Two grades with one column name would give a CSV with a repeated
     // header and JSON rows with a repeated key.
@@ -169,7 +152,7 @@ pub fn grade_list(option: &str, list: &str) -> Result<Vec<f64>> {
 /// them already, a value with a unit (`5km/h`, `2mph`) is converted.
 pub fn step_option(text: &str, units_out: UnitSystem) -> Result<f64> {
     let si = units::parse_speed(text, speed_unit(units_out))
-        .map_err(|e| UsageError(format!("--step: {e}")))?;
+        .map_err(|e| Error::Usage(format!("--step: {e}")))?;
     let step = Quantity::Speed.convert(si, units_out);
     if !(step.is_finite() && step > 0.0) {
         usage!("--step: expected a positive speed step, found {text}");

@@ -4,17 +4,19 @@
 
 use crate::cli::{Cli, CompletionsArgs, ManArgs};
 use crate::output::write;
-use anyhow::{Context, Result};
+use crate::Result;
+use anyhow::Context;
 use clap::CommandFactory;
 
 /// Prints the completion script of `args.shell`.
 pub fn completions(args: &CompletionsArgs) -> Result<()> {
     let mut cmd = Cli::command();
     // Rendered into memory first: clap_complete panics on a write error,
-    // and a closed pipe (`| head`) is not an error (SPEC §1).
+    // and a closed pipe (`| head`) is not an error.
     let mut script = Vec::new();
     clap_complete::generate(args.shell, &mut cmd, "vperf", &mut script);
-    write::stdout(|w| w.write_all(&script)).context("cannot write to standard output")
+    write::stdout(|w| w.write_all(&script)).context("cannot write to standard output")?;
+    Ok(())
 }
 
 /// Prints the roff manual page of vperf, or of one command.
@@ -41,5 +43,6 @@ pub fn man(args: &ManArgs) -> Result<()> {
     clap_mangen::Man::new(page)
         .render(&mut roff)
         .context("cannot render the manual page")?;
-    write::stdout(|w| w.write_all(&roff)).context("cannot write to standard output")
+    write::stdout(|w| w.write_all(&roff)).context("cannot write to standard output")?;
+    Ok(())
 }

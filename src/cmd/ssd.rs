@@ -1,8 +1,8 @@
 //! `vperf ssd [VEHICLE]`: AASHTO stopping sight distance per design speed
-//! (SPEC §3): Green Book Table 3-1 on the level, eq. 3-3 on each of
+//! (docs/model.md §10): Green Book Table 3-1 on the level, eq. 3-3 on each of
 //! `--grades`, and with a vehicle its own braking on the chosen surface.
 
-use super::{emit, grade_label, grade_list, load_vehicle, road, UsageError};
+use super::{emit, grade_label, grade_list, load_vehicle, road};
 use crate::cli::SsdArgs;
 use crate::diagram;
 use crate::model::ssd::{self, SsdParams, SsdUnits};
@@ -10,7 +10,7 @@ use crate::model::{Road, Vehicle};
 use crate::output::report::{Cell, Column, Report, Summary, Table};
 use crate::units::{self, Kind};
 use crate::units::{Quantity, UnitSystem, FOOT, MILE};
-use anyhow::Result;
+use crate::{Error, Result};
 
 pub fn run(args: &SsdArgs) -> Result<()> {
     let u = args.out.units;
@@ -44,14 +44,14 @@ fn params(args: &SsdArgs, u: UnitSystem) -> Result<SsdParams> {
         UnitSystem::Us => SsdParams::us(),
     };
     p.reaction_time = units::parse_quantity(&args.reaction_time, Kind::Time)
-        .map_err(|e| UsageError(format!("--reaction-time: {e}")))?;
+        .map_err(|e| Error::Usage(format!("--reaction-time: {e}")))?;
     if let Some(d) = &args.decel {
         let bare = d.trim().parse::<f64>().ok();
         p.decel = match (bare, u) {
             (Some(x), _) => x,
             (None, _) => {
                 let si = units::parse_quantity(d, Kind::Acceleration)
-                    .map_err(|e| UsageError(format!("--decel: {e}")))?;
+                    .map_err(|e| Error::Usage(format!("--decel: {e}")))?;
                 if u == UnitSystem::Us {
                     si / FOOT
                 } else {
@@ -78,7 +78,7 @@ fn params(args: &SsdArgs, u: UnitSystem) -> Result<SsdParams> {
 /// `30,50,80` or `20..130:10` (the end included when the step lands on it).
 pub fn speed_list(s: &str) -> Result<Vec<f64>> {
     let bad = || {
-        UsageError(format!(
+        Error::Usage(format!(
             "--speeds: expected a list such as 30,50,80 or a range such as 20..130:10, found `{s}`"
         ))
     };

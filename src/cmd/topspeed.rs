@@ -1,4 +1,4 @@
-//! `vperf topspeed`: top speed per gear and of the vehicle (SPEC §3, §4.7).
+//! `vperf topspeed`: top speed per gear and of the vehicle (docs/model.md §6).
 
 use super::{emit, load_vehicle, road};
 use crate::cli::TopspeedArgs;
@@ -6,7 +6,7 @@ use crate::diagram;
 use crate::model::{Road, Vehicle};
 use crate::output::report::{Cell, Column, Report, Summary, Table};
 use crate::units::{Quantity, UnitSystem};
-use anyhow::Result;
+use crate::Result;
 use serde_json::Value;
 
 pub fn run(args: &TopspeedArgs) -> Result<()> {

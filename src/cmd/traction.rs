@@ -1,4 +1,4 @@
-//! `vperf traction`: the tractive-force diagram as a table (SPEC §3).
+//! `vperf traction`: the tractive-force diagram as a table (docs/model.md §3–§5).
 //!
 //! Rows on a speed grid from 0 to the top gear's end: engine-limited force
 //! per gear, the best-gear envelope, the adhesion limit, the force available
@@ -10,7 +10,7 @@ use crate::diagram;
 use crate::model::Vehicle;
 use crate::output::report::{Cell, Column, Report, Summary, Table};
 use crate::units::{Quantity, UnitSystem};
-use anyhow::Result;
+use crate::Result;
 
 pub fn run(args: &TractionArgs) -> Result<()> {
     let c = &args.common;

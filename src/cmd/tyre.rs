@@ -1,4 +1,4 @@
-//! `vperf tyre`: the longitudinal Magic Formula `μ(κ)` (SPEC §4.9).
+//! `vperf tyre`: the longitudinal Magic Formula `μ(κ)` (docs/model.md §8, §12).
 //!
 //! Curve mode: rows `slip` from 0 to 1 by `--step` and one `mu_<name>`
 //! column per curve: the built-in surfaces (all, or the one `--surface`
@@ -11,15 +11,15 @@
 //! rms_residual, points, iterations` and the fitted curve's peak; rows the
 //! data beside the fit.
 
-use super::{emit, load_with, UsageError};
+use super::{emit, load_with};
 use crate::cli::TyreArgs;
 use crate::diagram;
 use crate::model::surface::{self, MagicFormula, SURFACES};
 use crate::model::tyre_fit::{fit_magic_formula, fit_magic_formula_with_slope, MAX_ITERATIONS};
 use crate::output::report::{Cell, Column, Report, Summary, Table};
 use crate::units::UnitSystem;
-use crate::usage;
-use anyhow::{Context, Result};
+use crate::{Error, Result};
+use anyhow::Context;
 use serde_json::{json, Value};
 use std::path::Path;
 
@@ -172,7 +172,7 @@ pub fn fit_report(data: &[(f64, f64)], slope: Option<f64>, u: UnitSystem) -> Res
         Some(k) => fit_magic_formula_with_slope(data, k),
         None => fit_magic_formula(data),
     }
-    .map_err(|e| UsageError(format!("--fit: {e}")))?;
+    .map_err(|e| Error::Usage(format!("--fit: {e}")))?;
     let mf = fit.mf;
     let mut table = Table::new(vec![
         Column::plain("slip", 4),
@@ -251,7 +251,7 @@ pub fn parse_points(text: &str, name: &str) -> Result<Vec<(f64, f64)>> {
             let raw = rec.get(j).unwrap_or("");
             match raw.parse::<f64>() {
                 Ok(x) if x.is_finite() => Ok(x),
-                _ => Err(UsageError(format!(
+                _ => Err(Error::Usage(format!(
                     "{name}: line {line}: {col} is `{raw}`; expected a finite number"
                 ))
                 .into()),
