@@ -1,8 +1,19 @@
 //! The command line: clap definitions only.
 
-use crate::units::UnitSystem;
+pub mod values;
+
+use crate::model::accel::{MAX_ROWS, MAX_TIME};
+use crate::model::surface::MagicFormula;
+use crate::units::{Quantity, UnitSystem};
+use crate::vehicle::Override;
 use clap::{Args, Parser, Subcommand};
+#[cfg(test)]
+mod tests;
 use std::path::PathBuf;
+use values::{
+    gear, list, magic_formula, measure, number, plot_size, Bounds, List, ListParser, Measure,
+    ShiftRule, SurfaceName,
+};
 
 #[derive(Debug, Parser)]
 #[command(
@@ -122,68 +133,55 @@ pub struct OutputArgs {
     #[arg(long, value_enum, default_value_t = UnitSystem::Si)]
     pub units: UnitSystem,
     /// Override a vehicle-file value by its TOML path, e.g. --set transmission.final_drive=4.1 (repeatable).
-    #[arg(long = "set", value_name = "KEY=VALUE")]
-    pub set: Vec<String>,
-}
-
-/// Smallest diagram side that still fits titles, tick labels and a legend.
-pub const MIN_PLOT_SIDE: u32 = 300;
-
-/// `--plot-size`: `WxH` in pixels, each side within
-/// [`MIN_PLOT_SIDE`]..=[`crate::output::plot::MAX_SIDE`].
-pub fn plot_size(s: &str) -> Result<(u32, u32), String> {
-    let max = crate::output::plot::MAX_SIDE;
-    let bad = || format!("expected WIDTHxHEIGHT in pixels such as 1200x800, found `{s}`");
-    let (w, h) = s.split_once(['x', 'X', '\u{d7}']).ok_or_else(bad)?;
-    let (w, h): (u32, u32) = (
-        w.trim().parse().map_err(|_| bad())?,
-        h.trim().parse().map_err(|_| bad())?,
-    );
-    if !((MIN_PLOT_SIDE..=max).contains(&w) && (MIN_PLOT_SIDE..=max).contains(&h)) {
-        return Err(format!(
-            "expected each side from {MIN_PLOT_SIDE} to {max} pixels, found {w}x{h}"
-        ));
-    }
-    Ok((w, h))
+    #[arg(long = "set", value_name = "KEY=VALUE", value_parser = set_override)]
+    pub set: Vec<Override>,
 }
 
 /// The road: surface, grade and wind.
 #[derive(Debug, Args, Clone)]
 pub struct RoadArgs {
-    /// Road surface by name: dry, wet, snow, ice (default dry).
-    #[arg(long, value_name = "NAME", conflicts_with = "mu")]
-    pub surface: Option<String>,
-    /// Peak tyre-road adhesion coefficient instead of a named surface.
-    #[arg(long, value_name = "X")]
+    /// Road surface (default dry).
+    #[arg(
+        long,
+        value_enum,
+        value_name = "NAME",
+        ignore_case = true,
+        conflicts_with = "mu"
+    )]
+    pub surface: Option<SurfaceName>,
+    /// Peak tyre-road adhesion coefficient in (0, 2] instead of a named surface.
+    #[arg(long, value_name = "X", value_parser = number(Quantity::Plain, MU))]
     pub mu: Option<f64>,
     /// Road grade: 5%, -3%, 2.5deg, or a bare number meaning percent.
-    #[arg(long, value_name = "G", allow_hyphen_values = true)]
-    pub grade: Option<String>,
+    #[arg(long, value_name = "G", allow_hyphen_values = true, value_parser = measure(Quantity::Grade, GRADE))]
+    pub grade: Option<Measure>,
     /// Headwind speed (negative = tailwind), e.g. 10km/h; a bare number is km/h (mph with --units us).
-    #[arg(long, value_name = "V", allow_hyphen_values = true)]
-    pub wind: Option<String>,
+    #[arg(long, value_name = "V", allow_hyphen_values = true, value_parser = measure(Quantity::Speed, WIND))]
+    pub wind: Option<Measure>,
 }
 
 #[derive(Debug, Args)]
 pub struct TractionArgs {
     #[command(flatten)]
     pub common: Common,
-    /// Grades of the resistance columns, percent (or with a unit), comma separated.
+    /// Grades of the resistance columns, percent (or with a unit): a list `0,5,12`, a range `0:12:3`, or both.
     #[arg(
         long,
         value_name = "LIST",
         default_value = "0,5,12",
-        allow_hyphen_values = true
+        allow_hyphen_values = true,
+        value_parser = grades(false)
     )]
-    pub grades: String,
+    pub grades: List,
     /// Speed grid step, e.g. 2, 5km/h, 2mph; a bare number is km/h (mph with --units us).
     #[arg(
         long,
         value_name = "V",
         default_value = "1",
-        allow_hyphen_values = true
+        allow_hyphen_values = true,
+        value_parser = measure(Quantity::Speed, STEP)
     )]
-    pub step: String,
+    pub step: Measure,
 }
 
 #[derive(Debug, Args)]
@@ -201,9 +199,10 @@ pub struct GradeArgs {
         long,
         value_name = "V",
         default_value = "1",
-        allow_hyphen_values = true
+        allow_hyphen_values = true,
+        value_parser = measure(Quantity::Speed, STEP)
     )]
-    pub step: String,
+    pub step: Measure,
 }
 
 #[derive(Debug, Args)]
@@ -215,61 +214,64 @@ pub struct AccelArgs {
         long,
         value_name = "V",
         default_value = "0",
-        allow_hyphen_values = true
+        allow_hyphen_values = true,
+        value_parser = measure(Quantity::Speed, START_SPEED)
     )]
-    pub from: String,
+    pub from: Measure,
     /// End speed (default: run until the acceleration falls below 0.01 m/s² or the last gear's rev limit).
-    #[arg(long, value_name = "V", allow_hyphen_values = true)]
-    pub to: Option<String>,
+    #[arg(long, value_name = "V", allow_hyphen_values = true, value_parser = measure(Quantity::Speed, END_SPEED))]
+    pub to: Option<Measure>,
     /// End the run after this time, s (or with a unit), at most 600 s.
-    #[arg(long, value_name = "T", allow_hyphen_values = true)]
-    pub time: Option<String>,
+    #[arg(long, value_name = "T", allow_hyphen_values = true, value_parser = number(Quantity::Time, RUN_TIME))]
+    pub time: Option<f64>,
     /// End the run after this distance; a bare number is m (ft with --units us).
-    #[arg(long, value_name = "D", allow_hyphen_values = true)]
-    pub distance: Option<String>,
-    /// Output interval of the time series, s (or with a unit); default 0.1 s.
-    #[arg(long, value_name = "T", allow_hyphen_values = true)]
-    pub every: Option<String>,
-    /// Up-shift strategy: optimal (default: the next gear accelerates harder, or the rev limit) or redline.
-    #[arg(long, value_name = "NAME")]
-    pub shift: Option<String>,
+    #[arg(long, value_name = "D", allow_hyphen_values = true, value_parser = measure(Quantity::Distance, DISTANCE))]
+    pub distance: Option<Measure>,
+    /// Output interval of the time series, s (or with a unit); default 0.1 s, at least 0.0006 s.
+    #[arg(long, value_name = "T", allow_hyphen_values = true, value_parser = number(Quantity::Time, EVERY))]
+    pub every: Option<f64>,
+    /// Up-shift strategy (default optimal).
+    #[arg(long, value_enum, value_name = "NAME", ignore_case = true)]
+    pub shift: Option<ShiftRule>,
     /// Hold gear N (1 = first) for the whole run, no shifts: an elasticity run.
-    #[arg(long, value_name = "N", allow_hyphen_values = true)]
-    pub gear: Option<String>,
-    /// Speed marks of time_to_speed, comma separated; a bare number is km/h (mph with --units us).
+    #[arg(long, value_name = "N", allow_hyphen_values = true, value_parser = gear)]
+    pub gear: Option<usize>,
+    /// Speed marks of time_to_speed: a list `50,100`, a range `20:200:20`, or both; a bare number is km/h (mph with --units us).
     /// Default 50,100,150,200 km/h, or 30,60,100,150 mph with --units us.
-    #[arg(long, value_name = "LIST", allow_hyphen_values = true)]
-    pub marks: Option<String>,
-    /// Distance marks of time_to_distance, comma separated; a bare number is m (ft with --units us).
+    #[arg(long, value_name = "LIST", allow_hyphen_values = true, value_parser = list(Quantity::Speed, MARK, true))]
+    pub marks: Option<List>,
+    /// Distance marks of time_to_distance: a list or a range; a bare number is m (ft with --units us).
     /// Default 100 m, 402.336 m (quarter mile), 1000 m; with --units us 660, 1000, 1320 ft.
-    #[arg(long, value_name = "LIST", allow_hyphen_values = true)]
-    pub distance_marks: Option<String>,
+    #[arg(long, value_name = "LIST", allow_hyphen_values = true, value_parser = list(Quantity::Distance, DISTANCE, true))]
+    pub distance_marks: Option<List>,
     /// Integration step, s (or with a unit), between 0.0001 s and 1 s (default 0.05 s);
     /// with --tyre-model slip between 0.00001 s and 0.01 s (default 0.001 s).
-    #[arg(long, value_name = "T", allow_hyphen_values = true)]
-    pub dt: Option<String>,
+    #[arg(long, value_name = "T", allow_hyphen_values = true, value_parser = number(Quantity::Time, DT))]
+    pub dt: Option<f64>,
     /// Write the 1/a table (per gear and best gear on a speed grid) instead of the time series.
     #[arg(long)]
     pub curves: bool,
     /// Speed grid step of the --curves table, km/h (mph with --units us); default 1.
-    #[arg(long, value_name = "V", allow_hyphen_values = true)]
-    pub step: Option<String>,
+    #[arg(long, value_name = "V", allow_hyphen_values = true, value_parser = measure(Quantity::Speed, STEP))]
+    pub step: Option<Measure>,
     /// Tyre model: quasi-static (default: the driven axle's force capped at μ times its load)
     /// or slip (Magic Formula tyre forces of each axle's slip, with the wheels' own dynamics).
     #[arg(long, value_enum, value_name = "MODEL")]
     pub tyre_model: Option<TyreModel>,
     /// Front share of the drive torque in [0, 1] (0 = RWD, 1 = FWD), instead of the vehicle's drive.
-    #[arg(long, value_name = "S", allow_hyphen_values = true)]
-    pub split: Option<String>,
-    /// One slip-model run per front torque share START, START+STEP, … END, timed at the end mark
-    /// (--distance, else --to); rows share, time and speed, and the fastest share.
+    #[arg(long, value_name = "S", allow_hyphen_values = true, value_parser = number(Quantity::Plain, SHARE))]
+    pub split: Option<f64>,
+    /// One slip-model run per front torque share: a range START:END:STEP such as 0:1:0.05, or a list
+    /// 0,0.5,1; each run timed at the end mark (--distance, else --to); rows share, time and speed,
+    /// and the fastest share.
     #[arg(
         long,
         value_name = "START:END:STEP",
         allow_hyphen_values = true,
-        conflicts_with = "split"
+        conflicts_with = "split",
+        value_parser = list(Quantity::Plain, SHARE, false)
     )]
-    pub split_sweep: Option<String>,
+    pub split_sweep: Option<List>,
 }
 
 /// The tyre model of an acceleration run.
@@ -296,19 +298,19 @@ pub struct BrakeArgs {
     #[command(flatten)]
     pub common: Common,
     /// Initial speed of the stop; a bare number is km/h (mph with --units us).
-    #[arg(long, value_name = "V", default_value = "100km/h")]
-    pub from: String,
+    #[arg(long, value_name = "V", default_value = "100km/h", allow_hyphen_values = true, value_parser = measure(Quantity::Speed, STOP_FROM))]
+    pub from: Measure,
     /// Final speed of the stop (default standstill).
-    #[arg(long, value_name = "V", default_value = "0")]
-    pub to: String,
+    #[arg(long, value_name = "V", default_value = "0", allow_hyphen_values = true, value_parser = measure(Quantity::Speed, START_SPEED))]
+    pub to: Measure,
     /// Driver's reaction time before the brakes act, s (or with a unit).
-    #[arg(long, value_name = "T", default_value = "1.0")]
-    pub reaction_time: String,
+    #[arg(long, value_name = "T", default_value = "1.0", allow_hyphen_values = true, value_parser = number(Quantity::Time, DELAY))]
+    pub reaction_time: f64,
     /// Brake system build-up time: the deceleration rises linearly from zero, s.
-    #[arg(long, value_name = "T", default_value = "0")]
-    pub build_up_time: String,
+    #[arg(long, value_name = "T", default_value = "0", allow_hyphen_values = true, value_parser = number(Quantity::Time, DELAY))]
+    pub build_up_time: f64,
     /// Braking efficiency in (0, 1] instead of the one computed from the brake balance.
-    #[arg(long, value_name = "X")]
+    #[arg(long, value_name = "X", allow_hyphen_values = true, value_parser = number(Quantity::Plain, EFFICIENCY))]
     pub braking_efficiency: Option<f64>,
     /// Write the brake-force distribution table (ideal, installed, lock-up lines) instead of the speed grid.
     #[arg(long)]
@@ -318,9 +320,10 @@ pub struct BrakeArgs {
         long,
         value_name = "V",
         default_value = "1",
-        allow_hyphen_values = true
+        allow_hyphen_values = true,
+        value_parser = measure(Quantity::Speed, STEP)
     )]
-    pub step: String,
+    pub step: Measure,
 }
 
 #[derive(Debug, Args)]
@@ -332,23 +335,24 @@ pub struct SsdArgs {
     pub out: OutputArgs,
     #[command(flatten)]
     pub road: RoadArgs,
-    /// Design speeds: a list `30,50,80` or a range `20..130:10`, km/h (mph with --units us).
-    #[arg(long, value_name = "LIST")]
-    pub speeds: Option<String>,
-    /// Grades of the ssd_<g>pct columns, percent, comma separated (empty for none).
+    /// Design speeds: a list `30,50,80`, a range `20:130:10`, or both; km/h (mph with --units us).
+    #[arg(long, value_name = "LIST", allow_hyphen_values = true, value_parser = list(Quantity::Speed, MARK, false))]
+    pub speeds: Option<List>,
+    /// Grades of the ssd_<g>pct columns, percent: a list, a range `-9:9:3`, or both (empty for none).
     #[arg(
         long,
         value_name = "LIST",
         default_value = "-9,-6,-3,3,6,9",
-        allow_hyphen_values = true
+        allow_hyphen_values = true,
+        value_parser = grades(true)
     )]
-    pub grades: String,
+    pub grades: List,
     /// Brake reaction time, s (AASHTO: 2.5).
-    #[arg(long, value_name = "T", default_value = "2.5")]
-    pub reaction_time: String,
+    #[arg(long, value_name = "T", default_value = "2.5", allow_hyphen_values = true, value_parser = number(Quantity::Time, DELAY))]
+    pub reaction_time: f64,
     /// Deceleration; a bare number is m/s² (ft/s² with --units us). AASHTO: 3.4 m/s², 11.2 ft/s².
-    #[arg(long, value_name = "A", allow_hyphen_values = true)]
-    pub decel: Option<String>,
+    #[arg(long, value_name = "A", allow_hyphen_values = true, value_parser = measure(Quantity::Accel, DECEL))]
+    pub decel: Option<Measure>,
 }
 
 #[derive(Debug, Args)]
@@ -358,14 +362,14 @@ pub struct TyreArgs {
     pub vehicle: Option<String>,
     #[command(flatten)]
     pub out: OutputArgs,
-    /// Only this built-in surface: dry, wet, snow, ice (default all, unless --mf or a vehicle curve is given).
-    #[arg(long, value_name = "NAME")]
-    pub surface: Option<String>,
+    /// Only this built-in surface (default all, unless --mf or a vehicle curve is given).
+    #[arg(long, value_enum, value_name = "NAME", ignore_case = true)]
+    pub surface: Option<SurfaceName>,
     /// Custom Magic Formula coefficients `B,C,D,E` (the `mu_custom` column).
-    #[arg(long, value_name = "B,C,D,E", allow_hyphen_values = true)]
-    pub mf: Option<String>,
-    /// Slip step of the rows, from 0 to 1.
-    #[arg(long, value_name = "DK", default_value_t = 0.01)]
+    #[arg(long, value_name = "B,C,D,E", allow_hyphen_values = true, value_parser = magic_formula)]
+    pub mf: Option<MagicFormula>,
+    /// Slip step of the rows, in (0, 1] and at least 0.000001.
+    #[arg(long, value_name = "DK", default_value = "0.01", allow_hyphen_values = true, value_parser = number(Quantity::Plain, SLIP_STEP))]
     pub step: f64,
     /// Fit B, C, D, E by least squares to a CSV with columns `slip` and `mu` (slip as a fraction).
     #[arg(long, value_name = "DATA.csv", conflicts_with_all = ["surface", "mf", "vehicle"])]
@@ -381,8 +385,8 @@ pub struct CheckArgs {
     #[arg(value_name = "VEHICLE")]
     pub vehicle: String,
     /// Override a vehicle-file value by its TOML path (repeatable).
-    #[arg(long = "set", value_name = "KEY=VALUE")]
-    pub set: Vec<String>,
+    #[arg(long = "set", value_name = "KEY=VALUE", value_parser = set_override)]
+    pub set: Vec<Override>,
 }
 
 #[derive(Debug, Args)]
@@ -400,10 +404,10 @@ pub struct DiffArgs {
     #[arg(value_name = "ACTUAL.csv")]
     pub actual: PathBuf,
     /// Relative tolerance, a fraction of the larger magnitude.
-    #[arg(long, value_name = "X", default_value_t = crate::csvdiff::DEFAULT_REL)]
+    #[arg(long, value_name = "X", default_value_t = crate::csvdiff::DEFAULT_REL, allow_hyphen_values = true, value_parser = number(Quantity::Plain, TOLERANCE))]
     pub rel: f64,
     /// Absolute tolerance, in the column's unit (default: one rounding step of the cells).
-    #[arg(long, value_name = "Y")]
+    #[arg(long, value_name = "Y", allow_hyphen_values = true, value_parser = number(Quantity::Plain, TOLERANCE))]
     pub abs: Option<f64>,
     /// Print no report; only the exit status tells (errors still go to stderr).
     #[arg(short, long)]
@@ -422,4 +426,107 @@ pub struct ManArgs {
     /// Print the page of this command (vperf-COMMAND(1)) instead of vperf(1).
     #[arg(value_name = "COMMAND")]
     pub command: Option<String>,
+}
+
+/// The command line of the process. An invalid option value is one line on
+/// standard error, `vperf: error: invalid value '…' for '--option <V>': what
+/// was expected`, like every other error of vperf, and exit status 2;
+/// `--help`, `--version` and other clap errors are clap's own.
+pub fn parse() -> Cli {
+    match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => match one_line(&e) {
+            Some(line) => {
+                eprintln!("vperf: error: {line}");
+                std::process::exit(2)
+            }
+            None => e.exit(),
+        },
+    }
+}
+
+/// A rejected option value as one sentence (the possible values of an
+/// enumeration and clap's tip joined in), or `None` for any other error.
+pub fn one_line(e: &clap::Error) -> Option<String> {
+    use clap::error::ErrorKind;
+    if !matches!(
+        e.kind(),
+        ErrorKind::InvalidValue | ErrorKind::ValueValidation
+    ) {
+        return None;
+    }
+    let text = e.render().to_string();
+    let mut lines = text.lines().map(str::trim).filter(|l| !l.is_empty());
+    let mut out = lines.next()?.trim_start_matches("error: ").to_string();
+    for l in lines {
+        if let Some(values) = l.strip_prefix("[possible values: ") {
+            out.push_str(&format!(
+                "; expected one of {}",
+                values.trim_end_matches(']')
+            ));
+        } else if let Some(tip) = l.strip_prefix("tip: ") {
+            out.push_str(&format!(" ({tip})"));
+        }
+    }
+    Some(out)
+}
+
+// The accepted range of each option, checked when the command line is read.
+
+const MU: Bounds = Bounds::between(0.0, true, 2.0, false, "an adhesion coefficient in (0, 2]");
+const GRADE: Bounds = Bounds::any("a grade such as 5%, -3% or 2.5deg");
+const WIND: Bounds = Bounds::any("a speed");
+const STEP: Bounds = Bounds::positive("a positive speed step");
+const START_SPEED: Bounds = Bounds::non_negative("a speed of 0 or more");
+const END_SPEED: Bounds = Bounds::positive("a speed above 0");
+const STOP_FROM: Bounds = Bounds::positive("a speed above 0");
+const MARK: Bounds = Bounds::positive("speeds above 0");
+const DISTANCE: Bounds = Bounds::positive("a distance above 0");
+const RUN_TIME: Bounds = Bounds::between(
+    0.0,
+    true,
+    MAX_TIME,
+    false,
+    "a time above 0 s and at most 600 s",
+);
+/// At most a million rows over the longest run (with a relative slack, so
+/// the limit it names is itself accepted).
+const EVERY: Bounds = Bounds::between(
+    MAX_TIME / MAX_ROWS as f64 * (1.0 - 1e-9),
+    false,
+    f64::INFINITY,
+    true,
+    "an output interval of at least 0.0006 s (at most a million rows)",
+);
+const DT: Bounds = Bounds::positive("an integration step above 0 s");
+const SHARE: Bounds = Bounds::between(
+    0.0,
+    false,
+    1.0,
+    false,
+    "a front torque share in [0, 1] (0 = RWD, 1 = FWD)",
+);
+const DELAY: Bounds = Bounds::non_negative("a time of zero or more");
+const EFFICIENCY: Bounds = Bounds::between(0.0, true, 1.0, false, "a value in (0, 1]");
+const DECEL: Bounds = Bounds::positive("a positive deceleration");
+const SLIP_STEP: Bounds = Bounds::between(
+    1e-6,
+    true,
+    1.0,
+    false,
+    "a slip step in (0, 1] giving at most a million rows",
+);
+const TOLERANCE: Bounds = Bounds::non_negative("a tolerance of zero or more");
+
+/// The parser of a list of grades.
+fn grades(allow_empty: bool) -> ListParser {
+    list(Quantity::Grade, GRADE, allow_empty)
+}
+
+/// `--set KEY=VALUE`.
+fn set_override(text: &str) -> Result<Override, String> {
+    Override::parse(text).map_err(|e| match e {
+        crate::vehicle::VehicleError::BadOverride { message, .. } => message,
+        e => e.to_string(),
+    })
 }

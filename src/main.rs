@@ -1,6 +1,5 @@
 //! The `vperf` binary: parse, dispatch, print errors, set the exit status.
 
-use clap::Parser;
 use std::process::ExitCode;
 use vperf::cli::{Cli, Command};
 use vperf::cmd;
@@ -23,7 +22,7 @@ fn run(cli: &Cli) -> vperf::Result<()> {
 }
 
 fn main() -> ExitCode {
-    let cli = Cli::parse();
+    let cli = vperf::cli::parse();
     match run(&cli) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {

@@ -269,6 +269,8 @@ pub enum UnitError {
     AngleOutOfRange,
     /// A grade written with something other than `%`, `deg` or `°`.
     UnknownGradeUnit { unit: String },
+    /// A unit after a number that takes none (a share, a ratio).
+    Unitless { unit: String },
 }
 
 impl fmt::Display for UnitError {
@@ -297,6 +299,12 @@ impl fmt::Display for UnitError {
                 write!(
                     f,
                     "unknown grade unit \"{unit}\" (a grade is written 5%, -3%, 2.5deg or 2.5°)"
+                )
+            }
+            UnitError::Unitless { unit } => {
+                write!(
+                    f,
+                    "expected a plain number without a unit, found \"{unit}\""
                 )
             }
         }
@@ -414,43 +422,74 @@ pub fn parse_quantity(text: &str, kind: Kind) -> Result<f64, UnitError> {
     }
 }
 
-/// Road grade `G = tan θ` from `"5%"`, `"-3%"`, `"2.5deg"`, `"2.5°"` or a
-/// bare number, which is percent.
-pub fn parse_grade(text: &str) -> Result<f64, UnitError> {
-    let (x, unit) = split_number(text)?;
-    match normalise(unit).as_str() {
-        "" | "%" => Ok(x / 100.0),
-        "deg" | "°" => {
-            if x.abs() < 90.0 {
-                Ok(x.to_radians().tan())
-            } else {
-                Err(UnitError::AngleOutOfRange)
-            }
+/// A value as written on the command line: with a unit, converted to SI at
+/// once, or a bare number, whose unit depends on `--units` (see
+/// [`Quantity::bare_to_si`]). Kept apart so that a bare number keeps the
+/// digits it was written with (`100` stays `100` in a summary label).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Amount {
+    /// Written with a unit: the value in SI (a grade as the fraction `G`).
+    Si(f64),
+    /// A bare number, in the display unit of its quantity.
+    Bare(f64),
+}
+
+impl Amount {
+    /// The value of quantity `q` in SI.
+    pub fn si(self, q: Quantity, u: UnitSystem) -> f64 {
+        match self {
+            Amount::Si(x) => x,
+            Amount::Bare(x) => q.bare_to_si(x, u),
         }
-        _ => Err(UnitError::UnknownGradeUnit {
-            unit: unit.to_string(),
-        }),
+    }
+
+    /// The value of quantity `q` in the display units `u`.
+    pub fn display(self, q: Quantity, u: UnitSystem) -> f64 {
+        match self {
+            Amount::Si(x) => q.convert(x, u),
+            Amount::Bare(x) => x,
+        }
+    }
+
+    /// The number as stored, SI or bare.
+    pub fn raw(self) -> f64 {
+        match self {
+            Amount::Si(x) | Amount::Bare(x) => x,
+        }
     }
 }
 
-/// The default unit of a bare speed on the command line.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum SpeedUnit {
-    Kmh,
-    Mph,
-}
-
-/// A vehicle speed in m/s: `"100km/h"`, `"60 mph"`, `"27 m/s"`, or a bare
-/// number in `default`.
-pub fn parse_speed(text: &str, default: SpeedUnit) -> Result<f64, UnitError> {
+/// Reads a command-line value of quantity `q`: `"100km/h"`, `"60 mph"`,
+/// `"250ms"`, or a bare number ([`Amount::Bare`]). A grade is `5%`, `-3%`
+/// or a bare number (percent, [`Amount::Bare`]), or an angle `2.5deg`,
+/// `2.5°` strictly between -90° and 90° (`G = tan θ`, [`Amount::Si`]). A
+/// [`Quantity::Plain`] number takes no unit.
+pub fn parse_amount(text: &str, q: Quantity) -> Result<Amount, UnitError> {
     let (x, unit) = split_number(text)?;
     if unit.is_empty() {
-        return Ok(match default {
-            SpeedUnit::Kmh => x * KMH,
-            SpeedUnit::Mph => x * MPH,
-        });
+        return Ok(Amount::Bare(x));
     }
-    parse_quantity(text, Kind::VehicleSpeed)
+    if q == Quantity::Grade {
+        return match normalise(unit).as_str() {
+            "%" => Ok(Amount::Bare(x)),
+            "deg" | "°" if x.abs() < 90.0 => Ok(Amount::Si(x.to_radians().tan())),
+            "deg" | "°" => Err(UnitError::AngleOutOfRange),
+            _ => Err(UnitError::UnknownGradeUnit {
+                unit: unit.to_string(),
+            }),
+        };
+    }
+    let Some(kind) = q.kind() else {
+        return Err(UnitError::Unitless {
+            unit: unit.to_string(),
+        });
+    };
+    let v = x * unit_factor(unit, kind)?;
+    if v.is_finite() {
+        Ok(Amount::Si(v))
+    } else {
+        Err(UnitError::NotFinite)
+    }
 }
 
 // ---- Display units of outputs ----
@@ -525,6 +564,31 @@ impl Quantity {
         }
     }
 
+    /// The display unit as printed for a reader: `km/h`, `lbf`, `m/s²`
+    /// (`-` for a plain number).
+    pub fn label(&self, units: UnitSystem) -> &'static str {
+        use Quantity::*;
+        use UnitSystem::*;
+        match (self, units) {
+            (Speed, Si) => "km/h",
+            (Speed, Us) => "mph",
+            (Force, Si) => "N",
+            (Force, Us) => "lbf",
+            (Accel, Si) => "m/s\u{b2}",
+            (Accel, Us) => "ft/s\u{b2}",
+            (InvAccel, Si) => "s\u{b2}/m",
+            (InvAccel, Us) => "s\u{b2}/ft",
+            (Time, _) => "s",
+            (Distance, Si) => "m",
+            (Distance, Us) => "ft",
+            (Grade, _) => "%",
+            (Power, Si) => "kW",
+            (Power, Us) => "hp",
+            (Rpm, _) => "rpm",
+            (Plain, _) => "-",
+        }
+    }
+
     /// The SI value `x` in the display unit.
     pub fn convert(&self, x: f64, units: UnitSystem) -> f64 {
         use Quantity::*;
@@ -540,6 +604,35 @@ impl Quantity {
             (Power, Si) => x / 1000.0,
             (Power, Us) => x / HP,
             _ => x,
+        }
+    }
+
+    /// A bare number of the command line in SI. Its unit is the display
+    /// unit of `--units` (km/h or mph, m or ft, m/s² or ft/s²), percent for
+    /// a grade, seconds for a time: the one place that says so.
+    pub fn bare_to_si(&self, x: f64, units: UnitSystem) -> f64 {
+        use Quantity::*;
+        use UnitSystem::*;
+        match (self, units) {
+            (Speed, Si) => x * KMH,
+            (Speed, Us) => x * MPH,
+            (Distance | Accel, Us) => x * FOOT,
+            (Grade, _) => x / 100.0,
+            _ => self.to_si(x, units),
+        }
+    }
+
+    /// The quantity of the unit strings this quantity is written with.
+    fn kind(&self) -> Option<Kind> {
+        use Quantity::*;
+        match self {
+            Speed => Some(Kind::VehicleSpeed),
+            Distance => Some(Kind::Length),
+            Accel => Some(Kind::Acceleration),
+            Time => Some(Kind::Time),
+            Power => Some(Kind::Power),
+            Rpm => Some(Kind::EngineSpeed),
+            Force | InvAccel | Grade | Plain => None,
         }
     }
 
@@ -781,34 +874,70 @@ mod tests {
 
     #[test]
     fn grade() {
-        assert_eq!(parse_grade("5%"), Ok(0.05));
-        assert_eq!(parse_grade("-3%"), Ok(-0.03));
-        assert_eq!(parse_grade("5"), Ok(0.05));
-        assert_eq!(parse_grade("12 %"), Ok(0.12));
+        let g = |t: &str| {
+            parse_amount(t, Quantity::Grade).map(|a| a.si(Quantity::Grade, UnitSystem::Si))
+        };
+        assert_eq!(g("5%"), Ok(0.05));
+        assert_eq!(g("-3%"), Ok(-0.03));
+        assert_eq!(g("5"), Ok(0.05));
+        assert_eq!(g("12 %"), Ok(0.12));
+        assert_eq!(parse_amount("5%", Quantity::Grade), Ok(Amount::Bare(5.0)));
         // tan 2.5° = 0.0436609429…
         for t in ["2.5deg", "2.5 deg", "2.5°", "2.5 °"] {
-            let g = parse_grade(t).unwrap();
-            assert!((g - 0.04366094290851206).abs() < 1e-15, "{t}");
+            let x = g(t).unwrap();
+            assert!((x - 0.04366094290851206).abs() < 1e-15, "{t}");
         }
-        // 45° is 100 %
-        assert!((parse_grade("45deg").unwrap() - 1.0).abs() < 1e-15);
-        assert_eq!(parse_grade("90deg"), Err(UnitError::AngleOutOfRange));
+        // 45° is 100 %, shown as 100 (percent)
+        let a = parse_amount("45deg", Quantity::Grade).unwrap();
+        assert!((a.si(Quantity::Grade, UnitSystem::Us) - 1.0).abs() < 1e-15);
+        assert!((a.display(Quantity::Grade, UnitSystem::Si) - 100.0).abs() < 1e-12);
+        assert_eq!(g("90deg"), Err(UnitError::AngleOutOfRange));
         assert_eq!(
-            parse_grade("5 kg"),
+            g("5 kg"),
             Err(UnitError::UnknownGradeUnit { unit: "kg".into() })
         );
-        assert_eq!(parse_grade("steep"), Err(UnitError::NotANumber));
+        assert_eq!(g("steep"), Err(UnitError::NotANumber));
     }
 
     #[test]
-    fn speed_with_default_unit() {
-        assert!((parse_speed("100", SpeedUnit::Kmh).unwrap() - 100.0 / 3.6).abs() < 1e-12);
-        assert!((parse_speed("60", SpeedUnit::Mph).unwrap() - 26.8224).abs() < 1e-12);
-        // an explicit unit wins over the default
-        assert!((parse_speed("100km/h", SpeedUnit::Mph).unwrap() - 100.0 / 3.6).abs() < 1e-12);
-        assert!((parse_speed("60mph", SpeedUnit::Kmh).unwrap() - 26.8224).abs() < 1e-12);
-        assert!((parse_speed("-10 km/h", SpeedUnit::Kmh).unwrap() + 10.0 / 3.6).abs() < 1e-12);
-        assert!(parse_speed("60 kg", SpeedUnit::Kmh).is_err());
+    fn a_bare_number_follows_the_unit_system() {
+        let (si, us) = (UnitSystem::Si, UnitSystem::Us);
+        let speed = |t: &str, u| {
+            parse_amount(t, Quantity::Speed)
+                .unwrap()
+                .si(Quantity::Speed, u)
+        };
+        assert!((speed("100", si) - 100.0 / 3.6).abs() < 1e-12);
+        assert!((speed("60", us) - 26.8224).abs() < 1e-12);
+        // an explicit unit wins over the unit system
+        assert!((speed("100km/h", us) - 100.0 / 3.6).abs() < 1e-12);
+        assert!((speed("60mph", si) - 26.8224).abs() < 1e-12);
+        assert!((speed("-10 km/h", si) + 10.0 / 3.6).abs() < 1e-12);
+        assert!(parse_amount("60 kg", Quantity::Speed).is_err());
+        // a bare distance is m or ft (1320 ft = 402.336 m), an acceleration m/s² or ft/s²
+        let d = parse_amount("1320", Quantity::Distance).unwrap();
+        assert_eq!(d.si(Quantity::Distance, si), 1320.0);
+        assert!((d.si(Quantity::Distance, us) - 402.336).abs() < 1e-12);
+        let a = parse_amount("11.2", Quantity::Accel).unwrap();
+        assert!((a.si(Quantity::Accel, us) - 3.41376).abs() < 1e-12);
+        // a time is seconds in either system; a unit converts at once
+        let t = parse_amount("250ms", Quantity::Time).unwrap();
+        assert_eq!(t, Amount::Si(0.25));
+        assert_eq!(
+            parse_amount("2", Quantity::Time)
+                .unwrap()
+                .si(Quantity::Time, us),
+            2.0
+        );
+        // display: a bare number as written, a value with a unit converted
+        assert_eq!(Amount::Bare(60.0).display(Quantity::Speed, us), 60.0);
+        assert!((Amount::Si(26.8224).display(Quantity::Speed, si) - 96.56064).abs() < 1e-9);
+        // a plain number takes no unit
+        assert_eq!(
+            parse_amount("0.5 kg", Quantity::Plain),
+            Err(UnitError::Unitless { unit: "kg".into() })
+        );
+        assert_eq!(parse_amount("0.5", Quantity::Plain), Ok(Amount::Bare(0.5)));
     }
 
     #[test]

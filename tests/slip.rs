@@ -491,8 +491,12 @@ fn bad_slip_options_are_exit_2_naming_the_option() {
         a.extend_from_slice(args);
         let r = vperf(&a);
         assert_eq!(r.status, 2, "{a:?}: {}", r.stderr);
+        // One sentence naming the option: the combination's own, or the
+        // rejected value's (`invalid value '1.5' for '--split <S>'`).
+        assert_eq!(r.stderr.lines().count(), 1, "{a:?}: {}", r.stderr);
         assert!(
-            r.stderr.contains(&format!("error: {option}")),
+            r.stderr.contains(&format!("error: {option}"))
+                || r.stderr.contains(&format!("for '{option} ")),
             "{a:?}: {}",
             r.stderr
         );

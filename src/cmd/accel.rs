@@ -27,22 +27,20 @@
 //! valid question whose answer is "it cannot": exit 0, no rows, null times,
 //! the reason as a note on stderr (docs/model.md, Acceleration).
 
-use super::{emit, load_vehicle, road, speed_grid, speed_unit};
+use super::{emit, load_vehicle, road, speed_grid};
+use crate::cli::values::{List, Measure, SurfaceName};
 use crate::cli::{AccelArgs, RoadArgs, TyreModel};
 use crate::diagram;
 use crate::model::accel::{
-    AccelError, AccelOptions, AccelRun, AccelSample, DistanceMark, Outcome, Shift, ShiftEvent,
-    SpeedMark, DEFAULT_DT, DEFAULT_EVERY, MAX_DT, MAX_ROWS, MAX_TIME, MIN_DT, QUARTER_MILE,
+    AccelError, AccelOptions, AccelRun, AccelSample, DistanceMark, Outcome, ShiftEvent, SpeedMark,
+    DEFAULT_DT, DEFAULT_EVERY, MAX_DT, MAX_TIME, MIN_DT, QUARTER_MILE,
 };
-use crate::model::slip::{
-    share_grid, SlipOptions, SlipRun, SlipSample, MAX_SLIP_DT, MIN_SLIP_DT, SLIP_DT,
-};
-use crate::model::surface::{self, MagicFormula};
+use crate::model::slip::{SlipOptions, SlipRun, SlipSample, MAX_SLIP_DT, MIN_SLIP_DT, SLIP_DT};
+use crate::model::surface::MagicFormula;
 use crate::model::vehicle::Drive;
 use crate::model::{Road, Vehicle};
 use crate::output::report::{Cell, Column, Report, Summary, Table};
-use crate::units::{self, Kind};
-use crate::units::{Quantity, UnitSystem, FOOT};
+use crate::units::{Quantity, UnitSystem};
 use crate::{Error, Result};
 use serde_json::{json, Value};
 use std::borrow::Cow;
@@ -139,7 +137,7 @@ pub fn run(args: &AccelArgs) -> Result<()> {
     let c = &args.common;
     let u = c.out.units;
     let loaded = load_vehicle(&c.vehicle, &c.out)?;
-    let road = road(&c.road, u)?;
+    let road = road(&c.road, u);
     let plan = options(args, u)?;
     let v = &loaded.vehicle;
     let mut cond = super::conditions(&c.road, &road, u);
@@ -205,16 +203,13 @@ impl TyreCurve {
 /// (dry). With `--mu X` the curve's `D` is scaled so its peak is `X`: the
 /// formula is linear in `D`, so the shape and the peak slip stay.
 pub fn tyre_curve(v: &Vehicle, args: &RoadArgs) -> Result<TyreCurve> {
-    let (mf, source) = match (&args.surface, v.tyres.magic_formula) {
-        (Some(name), _) => match surface::surface(name) {
-            Some(s) => (s.mf, s.name),
-            None => crate::usage!("--surface: unknown surface `{name}`"),
-        },
+    let (mf, source) = match (args.surface, v.tyres.magic_formula) {
+        (Some(name), _) => (name.surface().mf, name.surface().name),
         (None, Some(mf)) => (mf, VEHICLE_CURVE),
-        (None, None) => match surface::surface(surface::DEFAULT_SURFACE) {
-            Some(s) => (s.mf, s.name),
-            None => crate::usage!("--surface: no default surface"),
-        },
+        (None, None) => {
+            let s = SurfaceName::default_surface();
+            (s.mf, s.name)
+        }
     };
     let Some(mu) = args.mu else {
         return Ok(TyreCurve {
@@ -266,46 +261,18 @@ fn usage(option: &str, e: impl std::fmt::Display) -> Error {
     Error::Usage(format!("{option}: {e}"))
 }
 
-// Values parsed from text are always finite (`units` rejects NaN and
-// infinities), so plain comparisons check their ranges.
-
-/// A time option: a bare number is seconds.
-fn time(option: &str, text: &str) -> Result<f64> {
-    Ok(units::parse_quantity(text, Kind::Time).map_err(|e| usage(option, e))?)
-}
-
-/// A speed option as SI and display label: a bare number follows `--units`.
-fn speed(option: &str, text: &str, u: UnitSystem) -> Result<Mark> {
-    Ok(speed_mark(text, u).map_err(|e| usage(option, e))?)
-}
-
-fn speed_mark(text: &str, u: UnitSystem) -> Result<Mark, units::UnitError> {
-    let si = units::parse_speed(text, speed_unit(u))?;
-    let label = match text.trim().parse::<f64>() {
-        Ok(x) => x,
-        Err(_) => Quantity::Speed.convert(si, u),
-    };
-    Ok(Mark { si, label })
-}
-
-/// A distance given on the command line: a bare number is metres, or feet
-/// with `--units us`; with a unit, any length.
-fn distance_option(option: &str, text: &str, u: UnitSystem) -> Result<Mark> {
-    let (si, label) = match (text.trim().parse::<f64>(), u) {
-        (Ok(x), UnitSystem::Us) => (x * FOOT, x),
-        (Ok(x), UnitSystem::Si) => (x, x),
-        (Err(_), _) => {
-            let si = units::parse_quantity(text, Kind::Length).map_err(|e| usage(option, e))?;
-            (si, Quantity::Distance.convert(si, u))
-        }
-    };
-    if !(si.is_finite() && si > 0.0) {
-        crate::usage!(
-            "{option}: expected a distance above 0, found {}",
-            text.trim()
-        );
+/// A speed as SI and display label: a bare number is in the display
+/// units as written.
+fn speed_mark(m: &Measure, u: UnitSystem) -> Mark {
+    Mark {
+        si: m.si(u),
+        label: m.display(u),
     }
-    Ok(Mark { si, label })
+}
+
+/// The marks of a list option (speeds or distances).
+fn marks(list: &List, u: UnitSystem) -> Vec<Mark> {
+    list.values(u).iter().map(|m| speed_mark(m, u)).collect()
 }
 
 /// Text of a mark in display units for a message: `100 km/h`, `96.56 km/h`.
@@ -323,10 +290,7 @@ fn speed_text(v: f64, u: UnitSystem) -> String {
 }
 
 fn speed_unit_name(u: UnitSystem) -> &'static str {
-    match u {
-        UnitSystem::Si => "km/h",
-        UnitSystem::Us => "mph",
-    }
+    Quantity::Speed.label(u)
 }
 
 /// `x` with at most `decimals` decimals, trailing zeros dropped.
@@ -344,8 +308,9 @@ fn trimmed(x: f64, decimals: usize) -> String {
     }
 }
 
-/// The command line turned into a checked [`Plan`]; every invalid value is a
-/// usage error naming its option.
+/// The command line turned into a checked [`Plan`]. Each value has been
+/// checked when it was read (`crate::cli`); what is left is how the options
+/// go together, each invalid combination a usage error naming its option.
 pub fn options(args: &AccelArgs, u: UnitSystem) -> Result<Plan> {
     let mut p = Plan::new(u);
     p.curves = args.curves;
@@ -381,91 +346,53 @@ pub fn options(args: &AccelArgs, u: UnitSystem) -> Result<Plan> {
         );
     }
     if let Some(step) = &args.step {
-        p.step = super::step_option(step, u)?;
+        p.step = super::step(step, u);
     }
 
-    let from = speed("--from", &args.from, u)?;
-    if from.si < 0.0 {
-        crate::usage!("--from: expected a speed of 0 or more, found {}", args.from);
-    }
+    let from = speed_mark(&args.from, u);
     p.run.from = from.si;
     p.from = from;
-    if let Some(text) = &args.to {
-        let to = speed("--to", text, u)?;
+    if let Some(to) = &args.to {
+        let to = speed_mark(to, u);
         if to.si <= from.si {
             crate::usage!(
                 "--from/--to: expected --to above --from, found from {} and to {}",
-                args.from,
-                text
+                mark_text(from.label, u),
+                mark_text(to.label, u)
             );
         }
         p.run.to = Some(to.si);
         p.to = Some(to);
     }
-    if let Some(text) = &args.time {
-        let t = time("--time", text)?;
-        if !(t > 0.0 && t <= MAX_TIME) {
-            crate::usage!(
-                "--time: expected a time above 0 s and at most {MAX_TIME} s, found {text}"
-            );
-        }
-        p.run.time_limit = Some(t);
-    }
-    if let Some(text) = &args.distance {
-        let d = distance_option("--distance", text, u)?.si;
-        p.run.distance_limit = Some(d);
-    }
-    if let Some(text) = &args.every {
-        let every = time("--every", text)?;
-        if every <= 0.0 {
-            crate::usage!("--every: expected an output interval above 0 s, found {text}");
-        }
-        // With a relative slack, so the limit it names is itself accepted.
-        if MAX_TIME / every > MAX_ROWS as f64 * (1.0 + 1e-9) {
-            crate::usage!(
-                "--every: {text} could give more than a million rows; expected at least {} s",
-                MAX_TIME / MAX_ROWS as f64
-            );
-        }
+    p.run.time_limit = args.time;
+    p.run.distance_limit = args.distance.map(|d| d.si(u));
+    if let Some(every) = args.every {
         p.every = every;
     }
-    if let Some(text) = &args.shift {
-        p.run.shift = match Shift::from_name(text.trim()) {
-            Some(s) => s,
-            None => {
-                crate::usage!("--shift: unknown strategy `{text}`; expected optimal or redline")
-            }
-        };
+    if let Some(rule) = args.shift {
+        p.run.shift = rule.shift();
     }
-    if let Some(text) = &args.gear {
-        p.run.hold_gear = Some(match text.trim().parse::<usize>() {
-            Ok(n) if n >= 1 => n - 1,
-            _ => crate::usage!("--gear: expected a gear number 1, 2, …, found {text}"),
-        });
-    }
-    if let Some(text) = &args.dt {
-        let dt = time("--dt", text)?;
+    p.run.hold_gear = args.gear;
+    if let Some(dt) = args.dt {
         if p.tyre_model == TyreModel::Slip {
             if !(MIN_SLIP_DT..=MAX_SLIP_DT).contains(&dt) {
                 crate::usage!(
-                    "--dt: expected an integration step of the slip model between {MIN_SLIP_DT} s and {MAX_SLIP_DT} s (default {SLIP_DT} s), found {text}"
+                    "--dt: expected an integration step of the slip model between {MIN_SLIP_DT} s and {MAX_SLIP_DT} s (default {SLIP_DT} s), found {dt} s"
                 );
             }
             p.slip_dt = dt;
         } else {
             if !(MIN_DT..=MAX_DT).contains(&dt) {
                 crate::usage!(
-                    "--dt: expected an integration step between {MIN_DT} s and {MAX_DT} s (default {DEFAULT_DT} s), found {text}"
+                    "--dt: expected an integration step between {MIN_DT} s and {MAX_DT} s (default {DEFAULT_DT} s), found {dt} s"
                 );
             }
             p.run.dt = dt;
         }
     }
-    if let Some(text) = &args.split {
-        p.split = Some(share("--split", text)?);
-    }
-    if let Some(text) = &args.split_sweep {
-        p.sweep = Some(sweep_shares(text)?);
+    p.split = args.split;
+    if let Some(list) = &args.split_sweep {
+        p.sweep = Some(list.display(u));
         if p.run.distance_limit.is_none() && p.run.to.is_none() {
             crate::usage!(
                 "--split-sweep: needs an end mark to time the runs at: --distance (e.g. --distance 100m) or --to"
@@ -482,58 +409,12 @@ pub fn options(args: &AccelArgs, u: UnitSystem) -> Result<Plan> {
         }
     }
     if let Some(list) = &args.distance_marks {
-        p.distances = if list.trim().is_empty() {
-            Vec::new()
-        } else {
-            list.split(',')
-                .map(|s| distance_option("--distance-marks", s, u))
-                .collect::<Result<Vec<_>>>()?
-        };
+        p.distances = marks(list, u);
     }
     if let Some(list) = &args.marks {
-        p.marks = if list.trim().is_empty() {
-            Vec::new()
-        } else {
-            list.split(',')
-                .map(|s| {
-                    let m = speed_mark(s, u)
-                        .map_err(|e| usage("--marks", format!("`{}`: {e}", s.trim())))?;
-                    if m.si <= 0.0 {
-                        crate::usage!("--marks: expected speeds above 0, found {}", s.trim());
-                    }
-                    Ok(m)
-                })
-                .collect::<Result<Vec<_>>>()?
-        };
+        p.marks = marks(list, u);
     }
     Ok(p)
-}
-
-/// A front torque share in [0, 1].
-fn share(option: &str, text: &str) -> Result<f64> {
-    match text.trim().parse::<f64>() {
-        Ok(x) if (0.0..=1.0).contains(&x) => Ok(x),
-        _ => crate::usage!(
-            "{option}: expected a front torque share in [0, 1] (0 = RWD, 1 = FWD), found `{text}`"
-        ),
-    }
-}
-
-/// `start:end:step` of `--split-sweep`.
-fn sweep_shares(text: &str) -> Result<Vec<f64>> {
-    let parts: Vec<&str> = text.split(':').collect();
-    let [start, end, step] = parts[..] else {
-        crate::usage!("--split-sweep: expected START:END:STEP, e.g. 0:1:0.05, found `{text}`");
-    };
-    let (start, end) = (share("--split-sweep", start)?, share("--split-sweep", end)?);
-    let step = match step.trim().parse::<f64>() {
-        Ok(x) => x,
-        Err(_) => crate::usage!("--split-sweep: the step `{step}` is not a number"),
-    };
-    if end < start {
-        crate::usage!("--split-sweep: expected END at or above START, found `{text}`");
-    }
-    Ok(share_grid(start, end, step).map_err(|e| usage("--split-sweep", e))?)
 }
 
 /// The checks of the command line that need the vehicle: the held gear.
@@ -689,7 +570,7 @@ fn started<R>(r: Result<R, AccelError>, v: &Vehicle) -> Result<Result<R, AccelEr
         Err(e @ (AccelError::CannotMoveOff { .. } | AccelError::NoAcceleration { .. })) => {
             Ok(Err(e))
         }
-        Err(e) => Err(usage_of(&e, v).into()),
+        Err(e) => Err(usage_of(&e, v)),
     }
 }
 
@@ -1139,14 +1020,22 @@ mod tests {
     use crate::model::fixtures::generic_car;
     use clap::Parser;
 
-    fn plan(args: &[&str]) -> Result<Plan> {
+    /// The plan of `vperf accel generic-car ARGS`, or the message of the
+    /// command line's rejection (clap's or the plan's own), exit status 2.
+    fn plan(args: &[&str]) -> Result<Plan, String> {
         let mut all = vec!["vperf", "accel", "generic-car"];
         all.extend_from_slice(args);
-        let cli = Cli::try_parse_from(all).unwrap();
+        let cli = Cli::try_parse_from(all).map_err(|e| {
+            assert_eq!(e.exit_code(), 2);
+            e.to_string()
+        })?;
         let Command::Accel(a) = cli.command else {
             unreachable!()
         };
-        options(&a, a.common.out.units)
+        options(&a, a.common.out.units).map_err(|e| {
+            assert_eq!(e.exit_status(), 2);
+            e.to_string()
+        })
     }
 
     #[test]
@@ -1190,18 +1079,37 @@ mod tests {
             MARKS_KMH
         );
         assert!(plan(&["--marks", ""]).unwrap().marks.is_empty());
+        // Rejected when read (clap names the option and the value) ...
         for bad in [
             &["--gear", "0"][..],
             &["--every", "0s"],
-            &["--dt", "0.00001"],
             &["--marks", "0"],
+            &["--from", "-1"],
+            &["--time", "601"],
+            &["--split", "1.5"],
+            &["--split-sweep", "0:1:0"],
         ] {
             let e = plan(bad).unwrap_err();
-            assert!(
-                e.exit_status() == 2 && e.to_string().starts_with(bad[0]),
-                "{e}"
-            );
+            let named = format!("invalid value '{}' for '{} ", bad[1], bad[0]);
+            assert!(e.contains(&named), "{e}");
         }
+        // ... or where two options do not go together, the option first.
+        for bad in [
+            &["--dt", "0.00001"][..],
+            &["--from", "50", "--to", "40"],
+            &["--curves", "--gear", "2"],
+            &["--step", "2"],
+            &["--split-sweep", "0:1:0.5"],
+        ] {
+            let e = plan(bad).unwrap_err();
+            let option = bad.iter().rev().find(|a| a.starts_with("--")).unwrap();
+            assert!(e.contains(option), "{e}");
+        }
+        let p = plan(&["--split-sweep", "0:1:0.25", "--distance", "100m"]).unwrap();
+        assert_eq!(p.sweep, Some(vec![0.0, 0.25, 0.5, 0.75, 1.0]));
+        assert_eq!(p.tyre_model, TyreModel::Slip);
+        let p = plan(&["--split-sweep", "0,0.3,1", "--to", "100"]).unwrap();
+        assert_eq!(p.sweep, Some(vec![0.0, 0.3, 1.0]));
     }
 
     #[test]

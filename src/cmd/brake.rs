@@ -3,13 +3,12 @@
 //! distance, and rows on a speed grid; `--curves` writes the brake-force
 //! distribution table behind the classic diagram instead.
 
-use super::{emit, load_vehicle, road, speed_grid, speed_unit};
+use super::{emit, load_vehicle, road, speed_grid};
 use crate::cli::BrakeArgs;
 use crate::diagram;
 use crate::model::braking::{BrakeOptions, BrakeResult};
 use crate::model::{Road, Vehicle};
 use crate::output::report::{Cell, Column, Report, Summary, Table};
-use crate::units::{self, Kind};
 use crate::units::{Quantity, UnitSystem};
 use crate::{Error, Result};
 use serde_json::Value;
@@ -20,7 +19,7 @@ const CURVE_STEPS: usize = 50;
 pub fn run(args: &BrakeArgs) -> Result<()> {
     let c = &args.common;
     let loaded = load_vehicle(&c.vehicle, &c.out)?;
-    let road = road(&c.road, c.out.units)?;
+    let road = road(&c.road, c.out.units);
     let opts = options(args, c.out.units)?;
     let v = &loaded.vehicle;
     let report = if args.curves {
@@ -30,7 +29,7 @@ pub fn run(args: &BrakeArgs) -> Result<()> {
             v,
             &road,
             &opts,
-            super::step_option(&args.step, c.out.units)?,
+            super::step(&args.step, c.out.units),
             c.out.units,
         )?;
         if r.summary["braking_distance_m"].is_null() && r.summary["braking_distance_ft"].is_null() {
@@ -45,36 +44,21 @@ pub fn run(args: &BrakeArgs) -> Result<()> {
 
 /// The stop's options from the command line, checked.
 pub fn options(args: &BrakeArgs, u: UnitSystem) -> Result<BrakeOptions> {
-    let speed = |name: &str, s: &str| {
-        units::parse_speed(s, speed_unit(u)).map_err(|e| Error::Usage(format!("{name}: {e}")))
-    };
-    let time = |name: &str, s: &str| {
-        units::parse_quantity(s, Kind::Time).map_err(|e| Error::Usage(format!("{name}: {e}")))
-    };
-    let from = speed("--from", &args.from)?;
-    let to = speed("--to", &args.to)?;
-    if !(from > 0.0 && to >= 0.0 && to < from) {
+    // Each value is checked when read; what is left is how they go together.
+    let (from, to) = (args.from.si(u), args.to.si(u));
+    if to >= from {
         crate::usage!(
-            "--from/--to: expected 0 <= to < from, found from {} and to {}",
-            args.from,
-            args.to
+            "--from/--to: expected 0 <= to < from, found from {} and to {} {}",
+            args.from.display(u),
+            args.to.display(u),
+            Quantity::Speed.label(u)
         );
-    }
-    let reaction_time = time("--reaction-time", &args.reaction_time)?;
-    let build_up_time = time("--build-up-time", &args.build_up_time)?;
-    if reaction_time < 0.0 || build_up_time < 0.0 {
-        crate::usage!("--reaction-time/--build-up-time: expected times of zero or more");
-    }
-    if let Some(e) = args.braking_efficiency {
-        if !(e > 0.0 && e <= 1.0) {
-            crate::usage!("--braking-efficiency: expected a value in (0, 1], found {e}");
-        }
     }
     Ok(BrakeOptions {
         from,
         to,
-        reaction_time,
-        build_up_time,
+        reaction_time: args.reaction_time,
+        build_up_time: args.build_up_time,
         braking_efficiency: args.braking_efficiency,
     })
 }

@@ -22,7 +22,11 @@ use std::path::Path;
 const LISTED: usize = 10;
 
 pub fn run(args: &DiffArgs) -> Result<()> {
-    let tol = tolerance(args)?;
+    // --rel and --abs are checked (finite, zero or more) when read.
+    let tol = Tolerance {
+        rel: args.rel,
+        abs: args.abs,
+    };
     if args.expected.as_os_str() == "-" && args.actual.as_os_str() == "-" {
         crate::usage!("diff: only one of the two tables can be standard input (`-`)");
     }
@@ -57,25 +61,6 @@ pub fn run(args: &DiffArgs) -> Result<()> {
             .context("cannot write to standard output")?;
     }
     Err(Error::Differences(comparison.differences.len()))
-}
-
-/// `--rel` and `--abs`, checked.
-fn tolerance(args: &DiffArgs) -> Result<Tolerance> {
-    if !(args.rel.is_finite() && args.rel >= 0.0) {
-        crate::usage!(
-            "--rel: expected a relative tolerance of zero or more, found {}",
-            args.rel
-        );
-    }
-    if let Some(abs) = args.abs {
-        if !(abs.is_finite() && abs >= 0.0) {
-            crate::usage!("--abs: expected an absolute tolerance of zero or more, found {abs}");
-        }
-    }
-    Ok(Tolerance {
-        rel: args.rel,
-        abs: args.abs,
-    })
 }
 
 fn pick<'a>(side: Side, left: &'a str, right: &'a str) -> &'a str {

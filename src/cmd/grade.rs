@@ -18,11 +18,11 @@ pub fn run(args: &GradeArgs) -> Result<()> {
         );
     }
     let loaded = load_vehicle(&c.vehicle, &c.out)?;
-    let road = road(&c.road, c.out.units)?;
+    let road = road(&c.road, c.out.units);
     let report = build(
         &loaded.vehicle,
         &road,
-        super::step_option(&args.step, c.out.units)?,
+        super::step(&args.step, c.out.units),
         c.out.units,
     )?;
     let cond = super::conditions(&c.road, &road, c.out.units);

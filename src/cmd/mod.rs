@@ -13,17 +13,17 @@ pub mod topspeed;
 pub mod traction;
 pub mod tyre;
 
+use crate::cli::values::{List, Measure, SurfaceName};
 use crate::cli::{OutputArgs, RoadArgs};
 use crate::diagram::Conditions;
-use crate::model::surface;
+use crate::model::surface::Surface;
 use crate::model::{Road, Vehicle};
 use crate::output::plot::{self, Figure};
 use crate::output::report::Report;
 use crate::output::write;
-use crate::units;
 use crate::units::{Quantity, UnitSystem};
 use crate::vehicle::{self, Override};
-use crate::{Error, Result};
+use crate::Result;
 use anyhow::{anyhow, Context};
 use std::io::Read;
 use std::path::{Path, PathBuf};
@@ -41,18 +41,14 @@ pub fn load_vehicle(arg: &str, out: &OutputArgs) -> Result<Loaded> {
 }
 
 /// [`load_vehicle`] with the `--set` overrides given directly.
-pub fn load_with(arg: &str, set: &[String]) -> Result<Loaded> {
-    let overrides = set
-        .iter()
-        .map(|s| Override::parse(s).map_err(|e| Error::Usage(e.to_string())))
-        .collect::<Result<Vec<_>, _>>()?;
+pub fn load_with(arg: &str, overrides: &[Override]) -> Result<Loaded> {
     let path = Path::new(arg);
     if arg == "-" {
         let mut text = String::new();
         std::io::stdin()
             .read_to_string(&mut text)
             .context("cannot read the vehicle from standard input")?;
-        let vehicle = vehicle::parse(&text, "<stdin>", None, &overrides)?;
+        let vehicle = vehicle::parse(&text, "<stdin>", None, overrides)?;
         return Ok(Loaded {
             vehicle,
             stem: "stdin".into(),
@@ -64,7 +60,7 @@ pub fn load_with(arg: &str, set: &[String]) -> Result<Loaded> {
         );
     }
     if path.exists() {
-        let vehicle = vehicle::load(path, &overrides)?;
+        let vehicle = vehicle::load(path, overrides)?;
         let stem = path
             .file_stem()
             .map(|s| s.to_string_lossy().into_owned())
@@ -72,7 +68,7 @@ pub fn load_with(arg: &str, set: &[String]) -> Result<Loaded> {
         return Ok(Loaded { vehicle, stem });
     }
     if let Some(ex) = crate::examples::find(arg) {
-        let vehicle = vehicle::parse(ex.text, &format!("{}.toml", ex.name), None, &overrides)?;
+        let vehicle = vehicle::parse(ex.text, &format!("{}.toml", ex.name), None, overrides)?;
         return Ok(Loaded {
             vehicle,
             stem: ex.name.to_string(),
@@ -86,55 +82,28 @@ pub fn load_with(arg: &str, set: &[String]) -> Result<Loaded> {
 
 /// The road of a run: adhesion from `--mu` or `--surface` (default dry),
 /// `--grade`, `--wind`.
-pub fn road(args: &RoadArgs, units_out: UnitSystem) -> Result<Road> {
-    let mu = match (args.mu, &args.surface) {
-        (Some(mu), _) => {
-            if !(mu.is_finite() && mu > 0.0 && mu <= 2.0) {
-                usage!("--mu: expected an adhesion coefficient in (0, 2], found {mu}");
-            }
-            mu
-        }
-        (None, name) => {
-            let name = name.as_deref().unwrap_or(surface::DEFAULT_SURFACE);
-            match surface::surface(name) {
-                Some(s) => s.peak_mu(),
-                None => usage!(
-                    "--surface: unknown surface `{name}`; expected one of {}",
-                    surface::SURFACES
-                        .iter()
-                        .map(|s| s.name)
-                        .collect::<Vec<_>>()
-                        .join(", ")
-                ),
-            }
-        }
+pub fn road(args: &RoadArgs, u: UnitSystem) -> Road {
+    let mu = match args.mu {
+        Some(mu) => mu,
+        None => surface_of(args).peak_mu(),
     };
-    let grade = match &args.grade {
-        Some(g) => units::parse_grade(g).map_err(|e| Error::Usage(format!("--grade: {e}")))?,
-        None => 0.0,
-    };
-    let wind = match &args.wind {
-        Some(w) => units::parse_speed(w, speed_unit(units_out))
-            .map_err(|e| Error::Usage(format!("--wind: {e}")))?,
-        None => 0.0,
-    };
-    Ok(Road { grade, mu, wind })
-}
-
-/// The unit a bare speed on the command line means: km/h, or mph with `--units us`.
-pub fn speed_unit(u: UnitSystem) -> units::SpeedUnit {
-    match u {
-        UnitSystem::Si => units::SpeedUnit::Kmh,
-        UnitSystem::Us => units::SpeedUnit::Mph,
+    Road {
+        grade: args.grade.map_or(0.0, |g| g.si(u)),
+        mu,
+        wind: args.wind.map_or(0.0, |w| w.si(u)),
     }
 }
 
-/// A list of grades, `0,5,-3,2deg` → fractions `G`.
-pub fn grade_list(option: &str, list: &str) -> Result<Vec<f64>> {
-    let grades: Vec<f64> = list
-        .split(',')
-        .map(|s| units::parse_grade(s.trim()).map_err(|e| Error::Usage(format!("{option}: {e}"))))
-        .collect::<Result<_, _>>()?;
+/// The surface `--surface` names, or the default one.
+pub fn surface_of(args: &RoadArgs) -> &'static Surface {
+    args.surface
+        .map_or_else(SurfaceName::default_surface, SurfaceName::surface)
+}
+
+/// A list of grades (fractions `G`); two that would give one column name
+/// are an error.
+pub fn grades(option: &str, list: &List) -> Result<Vec<f64>> {
+    let grades = list.si(UnitSystem::Si);
     // Two grades with one column name would give a CSV with a repeated
     // header and JSON rows with a repeated key.
     for (i, g) in grades.iter().enumerate() {
@@ -148,24 +117,15 @@ pub fn grade_list(option: &str, list: &str) -> Result<Vec<f64>> {
     Ok(grades)
 }
 
-/// `--step` as a speed in display units (km/h or mph): a bare number is in
+/// A speed `--step` in display units (km/h or mph): a bare number is in
 /// them already, a value with a unit (`5km/h`, `2mph`) is converted.
-pub fn step_option(text: &str, units_out: UnitSystem) -> Result<f64> {
-    let si = units::parse_speed(text, speed_unit(units_out))
-        .map_err(|e| Error::Usage(format!("--step: {e}")))?;
-    let step = Quantity::Speed.convert(si, units_out);
-    if !(step.is_finite() && step > 0.0) {
-        usage!("--step: expected a positive speed step, found {text}");
-    }
-    Ok(step)
+pub fn step(step: &Measure, u: UnitSystem) -> f64 {
+    Quantity::Speed.convert(step.si(u), u)
 }
 
 /// The speed grid 0, step, 2 step, … up to `end` (m/s), the step given in
-/// display units (km/h or mph).
+/// display units (km/h or mph, above 0: `--step` is checked when read).
 pub fn speed_grid(step_display: f64, end: f64, units_out: UnitSystem) -> Result<Vec<f64>> {
-    if !(step_display.is_finite() && step_display > 0.0) {
-        usage!("--step: expected a positive speed step, found {step_display}");
-    }
     let step = Quantity::Speed.to_si(step_display, units_out);
     let n = (end / step + 1e-9).floor() as usize;
     if n > 1_000_000 {
@@ -200,13 +160,7 @@ pub type DiagramFn<'a> = &'a dyn Fn() -> Figure;
 pub fn conditions(args: &RoadArgs, road: &Road, units_out: UnitSystem) -> Conditions {
     let surface = match args.mu {
         Some(_) => None,
-        None => Some(
-            args.surface
-                .as_deref()
-                .and_then(surface::surface)
-                .map_or(surface::DEFAULT_SURFACE, |s| s.name)
-                .to_string(),
-        ),
+        None => Some(surface_of(args).name.to_string()),
     };
     Conditions {
         surface,

@@ -2,15 +2,14 @@
 //! (docs/model.md §10): Green Book Table 3-1 on the level, eq. 3-3 on each of
 //! `--grades`, and with a vehicle its own braking on the chosen surface.
 
-use super::{emit, grade_label, grade_list, load_vehicle, road};
+use super::{emit, grade_label, grades, load_vehicle, road};
 use crate::cli::SsdArgs;
 use crate::diagram;
 use crate::model::ssd::{self, SsdParams, SsdUnits};
 use crate::model::{Road, Vehicle};
 use crate::output::report::{Cell, Column, Report, Summary, Table};
-use crate::units::{self, Kind};
-use crate::units::{Quantity, UnitSystem, FOOT, MILE};
-use crate::{Error, Result};
+use crate::units::{Quantity, UnitSystem, MILE};
+use crate::Result;
 
 pub fn run(args: &SsdArgs) -> Result<()> {
     let u = args.out.units;
@@ -18,17 +17,14 @@ pub fn run(args: &SsdArgs) -> Result<()> {
         Some(arg) => Some(load_vehicle(arg, &args.out)?),
         None => None,
     };
-    let road = road(&args.road, u)?;
-    let params = params(args, u)?;
+    let road = road(&args.road, u);
+    let params = params(args, u);
+    // Design speeds are in the table's units, km/h or mph.
     let speeds = match &args.speeds {
-        Some(s) => speed_list(s)?,
+        Some(list) => list.display(u),
         None => params.default_speeds(),
     };
-    let grades = if args.grades.trim().is_empty() {
-        Vec::new()
-    } else {
-        grade_list("--grades", &args.grades)?
-    };
+    let grades = grades("--grades", &args.grades)?;
     let vehicle = loaded.as_ref().map(|l| &l.vehicle);
     let report = build(vehicle, &road, &params, &speeds, &grades, u);
     let stem = loaded.as_ref().map_or("aashto", |l| l.stem.as_str());
@@ -37,72 +33,18 @@ pub fn run(args: &SsdArgs) -> Result<()> {
     emit(&report, &args.out, stem, Some(&plot))
 }
 
-/// AASHTO's parameters in the units of the table.
-fn params(args: &SsdArgs, u: UnitSystem) -> Result<SsdParams> {
+/// AASHTO's parameters in the units of the table (a deceleration in m/s²,
+/// or ft/s² with `--units us`), with `--reaction-time` and `--decel`.
+fn params(args: &SsdArgs, u: UnitSystem) -> SsdParams {
     let mut p = match u {
         UnitSystem::Si => SsdParams::metric(),
         UnitSystem::Us => SsdParams::us(),
     };
-    p.reaction_time = units::parse_quantity(&args.reaction_time, Kind::Time)
-        .map_err(|e| Error::Usage(format!("--reaction-time: {e}")))?;
+    p.reaction_time = args.reaction_time;
     if let Some(d) = &args.decel {
-        let bare = d.trim().parse::<f64>().ok();
-        p.decel = match (bare, u) {
-            (Some(x), _) => x,
-            (None, _) => {
-                let si = units::parse_quantity(d, Kind::Acceleration)
-                    .map_err(|e| Error::Usage(format!("--decel: {e}")))?;
-                if u == UnitSystem::Us {
-                    si / FOOT
-                } else {
-                    si
-                }
-            }
-        };
+        p.decel = d.display(u);
     }
-    if !(p.reaction_time >= 0.0 && p.reaction_time.is_finite()) {
-        crate::usage!(
-            "--reaction-time: expected a time of zero or more, found {}",
-            args.reaction_time
-        );
-    }
-    if !(p.decel > 0.0 && p.decel.is_finite()) {
-        crate::usage!(
-            "--decel: expected a positive deceleration, found {}",
-            args.decel.as_deref().unwrap_or("")
-        );
-    }
-    Ok(p)
-}
-
-/// `30,50,80` or `20..130:10` (the end included when the step lands on it).
-pub fn speed_list(s: &str) -> Result<Vec<f64>> {
-    let bad = || {
-        Error::Usage(format!(
-            "--speeds: expected a list such as 30,50,80 or a range such as 20..130:10, found `{s}`"
-        ))
-    };
-    let speeds: Vec<f64> = if let Some((range, step)) = s.split_once(':') {
-        let (a, b) = range.split_once("..").ok_or_else(bad)?;
-        let (a, b, step): (f64, f64, f64) = (
-            a.trim().parse().map_err(|_| bad())?,
-            b.trim().parse().map_err(|_| bad())?,
-            step.trim().parse().map_err(|_| bad())?,
-        );
-        if !(step > 0.0 && b >= a && (b - a) / step <= 10_000.0) {
-            return Err(bad().into());
-        }
-        let n = ((b - a) / step + 1e-9).floor() as usize;
-        (0..=n).map(|k| a + step * k as f64).collect()
-    } else {
-        s.split(',')
-            .map(|x| x.trim().parse::<f64>().map_err(|_| bad()))
-            .collect::<Result<_, _>>()?
-    };
-    if speeds.is_empty() || speeds.iter().any(|v| !(v.is_finite() && *v > 0.0)) {
-        return Err(bad().into());
-    }
-    Ok(speeds)
+    p
 }
 
 pub fn build(

@@ -12,7 +12,7 @@ use serde_json::Value;
 pub fn run(args: &TopspeedArgs) -> Result<()> {
     let c = &args.common;
     let loaded = load_vehicle(&c.vehicle, &c.out)?;
-    let road = road(&c.road, c.out.units)?;
+    let road = road(&c.road, c.out.units);
     let report = build(&loaded.vehicle, &road, c.out.units);
     if report.summary["gear"].is_null() {
         eprintln!(

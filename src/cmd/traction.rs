@@ -4,7 +4,7 @@
 //! per gear, the best-gear envelope, the adhesion limit, the force available
 //! at the road, and the resistance on each of `--grades`.
 
-use super::{emit, grade_label, grade_list, load_vehicle, road, speed_grid};
+use super::{emit, grade_label, grades, load_vehicle, road, speed_grid};
 use crate::cli::TractionArgs;
 use crate::diagram;
 use crate::model::Vehicle;
@@ -15,13 +15,13 @@ use crate::Result;
 pub fn run(args: &TractionArgs) -> Result<()> {
     let c = &args.common;
     let loaded = load_vehicle(&c.vehicle, &c.out)?;
-    let road = road(&c.road, c.out.units)?;
-    let grades = grade_list("--grades", &args.grades)?;
+    let road = road(&c.road, c.out.units);
+    let grades = grades("--grades", &args.grades)?;
     let report = build(
         &loaded.vehicle,
         &road,
         &grades,
-        super::step_option(&args.step, c.out.units)?,
+        super::step(&args.step, c.out.units),
         c.out.units,
     )?;
     let cond = super::conditions(&c.road, &road, c.out.units);

@@ -14,7 +14,7 @@
 use super::{emit, load_with};
 use crate::cli::TyreArgs;
 use crate::diagram;
-use crate::model::surface::{self, MagicFormula, SURFACES};
+use crate::model::surface::{MagicFormula, SURFACES};
 use crate::model::tyre_fit::{fit_magic_formula, fit_magic_formula_with_slope, MAX_ITERATIONS};
 use crate::output::report::{Cell, Column, Report, Summary, Table};
 use crate::units::UnitSystem;
@@ -48,21 +48,12 @@ pub fn run(args: &TyreArgs) -> Result<()> {
         None => None,
     };
     let mut curves: Vec<(String, MagicFormula)> = Vec::new();
-    if let Some(name) = &args.surface {
-        match surface::surface(name) {
-            Some(s) => curves.push((s.name.to_string(), s.mf)),
-            None => usage!(
-                "--surface: unknown surface `{name}`; expected one of {}",
-                SURFACES
-                    .iter()
-                    .map(|s| s.name)
-                    .collect::<Vec<_>>()
-                    .join(", ")
-            ),
-        }
+    if let Some(name) = args.surface {
+        let s = name.surface();
+        curves.push((s.name.to_string(), s.mf));
     }
-    if let Some(text) = &args.mf {
-        curves.push(("custom".into(), parse_mf(text)?));
+    if let Some(mf) = args.mf {
+        curves.push(("custom".into(), mf));
     }
     if let Some(l) = &loaded {
         match l.vehicle.tyres.magic_formula {
@@ -83,33 +74,6 @@ pub fn run(args: &TyreArgs) -> Result<()> {
     let stem = loaded.as_ref().map_or("tyre", |l| l.stem.as_str());
     let plot = || diagram::tyre::figure(&report);
     emit(&report, &args.out, stem, Some(&plot))
-}
-
-/// `B,C,D,E`: four finite numbers, B, C and D above 0.
-pub fn parse_mf(text: &str) -> Result<MagicFormula> {
-    let parts: Vec<&str> = text.split(',').map(str::trim).collect();
-    if parts.len() != 4 {
-        usage!("--mf: expected four coefficients B,C,D,E, found `{text}`");
-    }
-    let mut c = [0.0; 4];
-    for (i, (p, name)) in parts.iter().zip(["B", "C", "D", "E"]).enumerate() {
-        c[i] = match p.parse::<f64>() {
-            Ok(x) if x.is_finite() => x,
-            _ => usage!("--mf: coefficient {name} is `{p}`; expected a number"),
-        };
-        if i < 3 && c[i] <= 0.0 {
-            usage!(
-                "--mf: coefficient {name} is {}; expected a number above 0",
-                c[i]
-            );
-        }
-    }
-    Ok(MagicFormula {
-        b: c[0],
-        c: c[1],
-        d: c[2],
-        e: c[3],
-    })
 }
 
 /// The curve of each `(name, coefficients)` on the slip grid.
@@ -253,8 +217,7 @@ pub fn parse_points(text: &str, name: &str) -> Result<Vec<(f64, f64)>> {
                 Ok(x) if x.is_finite() => Ok(x),
                 _ => Err(Error::Usage(format!(
                     "{name}: line {line}: {col} is `{raw}`; expected a finite number"
-                ))
-                .into()),
+                ))),
             }
         };
         points.push((cell(ks, "slip")?, cell(ms, "mu")?));

@@ -98,26 +98,7 @@ impl Conditions {
 
 /// The unit of a quantity as printed on an axis: `km/h`, `lbf`, `m/s²`.
 pub fn unit(q: Quantity, u: UnitSystem) -> &'static str {
-    use Quantity::*;
-    use UnitSystem::*;
-    match (q, u) {
-        (Speed, Si) => "km/h",
-        (Speed, Us) => "mph",
-        (Force, Si) => "N",
-        (Force, Us) => "lbf",
-        (Accel, Si) => "m/s\u{b2}",
-        (Accel, Us) => "ft/s\u{b2}",
-        (InvAccel, Si) => "s\u{b2}/m",
-        (InvAccel, Us) => "s\u{b2}/ft",
-        (Time, _) => "s",
-        (Distance, Si) => "m",
-        (Distance, Us) => "ft",
-        (Grade, _) => "%",
-        (Power, Si) => "kW",
-        (Power, Us) => "hp",
-        (Rpm, _) => "rpm",
-        (Plain, _) => "-",
-    }
+    q.label(u)
 }
 
 /// An axis name with its unit: `speed (km/h)`.
