@@ -375,7 +375,7 @@ pub struct TyreArgs {
     #[arg(long, value_name = "DATA.csv", conflicts_with_all = ["surface", "mf", "vehicle"])]
     pub fit: Option<PathBuf>,
     /// With --fit: hold the initial slope dmu/dslip = BCD at this value and fit C, D, E only (the Chalmers procedure).
-    #[arg(long, value_name = "K", requires = "fit")]
+    #[arg(long, value_name = "K", requires = "fit", allow_hyphen_values = true, value_parser = number(Quantity::Plain, SLOPE))]
     pub slope: Option<f64>,
 }
 
@@ -516,6 +516,7 @@ const SLIP_STEP: Bounds = Bounds::between(
     false,
     "a slip step in (0, 1] giving at most a million rows",
 );
+const SLOPE: Bounds = Bounds::positive("an initial slope above 0");
 const TOLERANCE: Bounds = Bounds::non_negative("a tolerance of zero or more");
 
 /// The parser of a list of grades.

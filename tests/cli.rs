@@ -325,3 +325,195 @@ fn one_file_named_twice_is_refused_and_a_link_is_followed() {
             .starts_with("gear,"));
     }
 }
+
+#[test]
+fn one_range_syntax_for_every_list_option() {
+    // 20:60:20 and the old 20..60:20 give the same table; only the old form
+    // prints a note that it is deprecated.
+    let new = vperf(&["ssd", "--speeds", "20:60:20"]);
+    let old = vperf(&["ssd", "--speeds", "20..60:20"]);
+    assert_eq!((new.status, old.status), (0, 0), "{}", old.stderr);
+    assert_eq!(new.stdout, old.stdout);
+    assert_eq!(
+        column(&new.stdout, "speed_kmh"),
+        [Some(20.0), Some(40.0), Some(60.0)]
+    );
+    assert!(new.stderr.is_empty(), "{}", new.stderr);
+    assert_eq!(
+        old.stderr.trim(),
+        "vperf: note: --speeds 20..60:20: the range form A..B:STEP is deprecated; write 20:60:20"
+    );
+    // Lists and ranges mixed; a range of grades in percent.
+    let r = vperf(&["ssd", "--speeds", "30,50:70:10", "--grades", "-6:6:6"]);
+    assert_eq!(r.status, 0, "{}", r.stderr);
+    assert_eq!(
+        column(&r.stdout, "speed_kmh"),
+        [Some(30.0), Some(50.0), Some(60.0), Some(70.0)]
+    );
+    let header = r.stdout.lines().next().unwrap();
+    assert!(
+        header.ends_with("ssd_-6pct_m,ssd_0pct_m,ssd_6pct_m"),
+        "{header}"
+    );
+    // The same syntax for accel's marks and the traction grades.
+    let j = vperf(&["accel", "generic-car", "--marks", "50:100:50", "--json"]);
+    let doc: serde_json::Value = serde_json::from_str(&j.stdout).unwrap();
+    let marks: Vec<f64> = doc["summary"]["time_to_speed"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|m| m["speed_kmh"].as_f64().unwrap())
+        .collect();
+    assert_eq!(marks, [50.0, 100.0]);
+    let t = vperf(&["traction", "generic-car", "--grades", "0:10:5"]);
+    let header = t.stdout.lines().next().unwrap();
+    assert!(
+        header.ends_with("resistance_0pct_N,resistance_5pct_N,resistance_10pct_N"),
+        "{header}"
+    );
+}
+
+#[test]
+fn bad_ranges_are_one_line_naming_the_option_exit_2() {
+    for (args, expected) in [
+        (
+            &["ssd", "--speeds", "130:20:10"][..],
+            "expected END at or above START",
+        ),
+        (
+            &["ssd", "--speeds", "130..20:10"],
+            "expected END at or above START",
+        ),
+        (&["ssd", "--speeds", "20:130:0"], "expected a STEP above 0"),
+        (
+            &["ssd", "--speeds", "20:130:-10"],
+            "expected a STEP above 0",
+        ),
+        (
+            &["ssd", "--speeds", "1:100000:0.001"],
+            "at most 10000 steps",
+        ),
+        (
+            &["ssd", "--speeds", "20:130"],
+            "expected a value or a range START:END:STEP",
+        ),
+        (
+            &["ssd", "--speeds", "20..130"],
+            "expected a range START:END:STEP",
+        ),
+        (
+            &["ssd", "--speeds", "20km/h:130:10"],
+            "all with a unit or all without",
+        ),
+        (&["ssd", "--speeds", "0:130:10"], "expected speeds above 0"),
+        (
+            &["traction", "generic-car", "--grades", "1,,2"],
+            "between each two commas",
+        ),
+        (
+            &["traction", "generic-car", "--grades", "5,5%"],
+            "given twice",
+        ),
+        (
+            &[
+                "accel",
+                "saab-9-3",
+                "--split-sweep",
+                "0:1.5:0.5",
+                "--to",
+                "50",
+            ],
+            "[0, 1]",
+        ),
+    ] {
+        let r = vperf(args);
+        assert_eq!(r.status, 2, "{args:?}: {}", r.stderr);
+        assert!(r.stdout.is_empty(), "{args:?}");
+        assert_eq!(r.stderr.lines().count(), 1, "{args:?}: {}", r.stderr);
+        assert!(r.stderr.contains(expected), "{args:?}: {}", r.stderr);
+        let option = args.iter().find(|a| a.starts_with("--")).unwrap();
+        assert!(r.stderr.contains(option), "{args:?}: {}", r.stderr);
+    }
+}
+
+#[test]
+fn bare_values_follow_units_us() {
+    // A bare --from/--to is mph with --units us: 30 to 60 mph, the labels as written.
+    let j = vperf(&[
+        "accel",
+        "generic-car",
+        "--units",
+        "us",
+        "--gear",
+        "3",
+        "--from",
+        "30",
+        "--to",
+        "60",
+        "--json",
+    ]);
+    assert_eq!(j.status, 0, "{}", j.stderr);
+    let s = &serde_json::from_str::<serde_json::Value>(&j.stdout).unwrap()["summary"];
+    assert_eq!(
+        (s["from_speed_mph"].as_f64(), s["to_speed_mph"].as_f64()),
+        (Some(30.0), Some(60.0))
+    );
+    // The same run with units written out gives the same table.
+    let with_units = vperf(&[
+        "accel",
+        "generic-car",
+        "--units",
+        "us",
+        "--gear",
+        "3",
+        "--from",
+        "30mph",
+        "--to",
+        "60mph",
+        "--json",
+    ]);
+    assert_eq!(j.stdout, with_units.stdout);
+    // A bare braking speed is mph: 60 mph = 96.56064 km/h, so the SI run
+    // from 96.56064 km/h stops in the same distance (m = ft × 0.3048).
+    let us = vperf(&[
+        "brake",
+        "generic-car",
+        "--units",
+        "us",
+        "--from",
+        "60",
+        "--json",
+    ]);
+    let si = vperf(&["brake", "generic-car", "--from", "96.56064km/h", "--json"]);
+    let d = |r: &common::Run, key: &str| {
+        serde_json::from_str::<serde_json::Value>(&r.stdout).unwrap()["summary"][key]
+            .as_f64()
+            .unwrap()
+    };
+    let (ft, m) = (d(&us, "braking_distance_ft"), d(&si, "braking_distance_m"));
+    assert!((ft * 0.3048 - m).abs() < 0.01, "{ft} ft vs {m} m");
+    // A bare distance mark is feet: 1320 ft is the quarter mile, 402.336 m.
+    let q = vperf(&[
+        "accel",
+        "generic-car",
+        "--units",
+        "us",
+        "--distance-marks",
+        "1320",
+        "--json",
+    ]);
+    let m = vperf(&[
+        "accel",
+        "generic-car",
+        "--distance-marks",
+        "402.336",
+        "--json",
+    ]);
+    let t = |r: &common::Run| {
+        serde_json::from_str::<serde_json::Value>(&r.stdout).unwrap()["summary"]["time_to_distance"]
+            [0]["time_s"]
+            .as_f64()
+            .unwrap()
+    };
+    assert_eq!(t(&q), t(&m));
+}

@@ -144,6 +144,7 @@ fn lists_ranges_and_the_old_range_form() {
         &["tyre", "--step", "0"],
         &["tyre", "--step", "1.5"],
         &["tyre", "--mf", "1,2,3"],
+        &["tyre", "--fit", "data.csv", "--slope", "-5"],
         &["diff", "a.csv", "b.csv", "--rel", "-1"],
         &["diff", "a.csv", "b.csv", "--abs", "nan"],
         &["check", "generic-car", "--set", "body.mass"],
