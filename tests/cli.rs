@@ -439,19 +439,22 @@ fn bad_ranges_are_one_line_naming_the_option_exit_2() {
 #[test]
 fn bare_values_follow_units_us() {
     // A bare --from/--to is mph with --units us: 30 to 60 mph, the labels as written.
-    let j = vperf(&[
-        "accel",
-        "generic-car",
-        "--units",
-        "us",
-        "--gear",
-        "3",
-        "--from",
-        "30",
-        "--to",
-        "60",
-        "--json",
-    ]);
+    let run = |from: &str, to: &str| {
+        vperf(&[
+            "accel",
+            "generic-car",
+            "--units",
+            "us",
+            "--gear",
+            "3",
+            "--from",
+            from,
+            "--to",
+            to,
+            "--json",
+        ])
+    };
+    let j = run("30", "60");
     assert_eq!(j.status, 0, "{}", j.stderr);
     let s = &serde_json::from_str::<serde_json::Value>(&j.stdout).unwrap()["summary"];
     assert_eq!(
@@ -459,20 +462,7 @@ fn bare_values_follow_units_us() {
         (Some(30.0), Some(60.0))
     );
     // The same run with units written out gives the same table.
-    let with_units = vperf(&[
-        "accel",
-        "generic-car",
-        "--units",
-        "us",
-        "--gear",
-        "3",
-        "--from",
-        "30mph",
-        "--to",
-        "60mph",
-        "--json",
-    ]);
-    assert_eq!(j.stdout, with_units.stdout);
+    assert_eq!(j.stdout, run("30mph", "60mph").stdout);
     // A bare braking speed is mph: 60 mph = 96.56064 km/h, so the SI run
     // from 96.56064 km/h stops in the same distance (m = ft × 0.3048).
     let us = vperf(&[

@@ -10,6 +10,16 @@ fn parse(args: &[&str]) -> Result<Cli, String> {
     Cli::try_parse_from(all).map_err(|e| one_line(&e).unwrap_or_else(|| e.to_string()))
 }
 
+/// The arguments of `vperf ssd ARGS`.
+fn ssd(args: &[&str]) -> SsdArgs {
+    let mut all = vec!["ssd"];
+    all.extend_from_slice(args);
+    match parse(&all).unwrap().command {
+        Command::Ssd(s) => s,
+        _ => unreachable!(),
+    }
+}
+
 #[test]
 fn rejected_values_are_one_sentence_naming_the_option() {
     let e = parse(&["traction", "generic-car", "--step", "-1"]).unwrap_err();
@@ -118,20 +128,13 @@ fn the_road_options() {
 
 #[test]
 fn lists_ranges_and_the_old_range_form() {
-    let Command::Ssd(s) = parse(&["ssd", "--speeds", "20..60:20", "--grades", "-6:6:6"])
-        .unwrap()
-        .command
-    else {
-        unreachable!()
-    };
+    let s = ssd(&["--speeds", "20..60:20", "--grades", "-6:6:6"]);
     assert_eq!(
         s.speeds.unwrap().display(UnitSystem::Si),
         vec![20.0, 40.0, 60.0]
     );
     assert_eq!(s.grades.si(UnitSystem::Si), vec![-0.06, 0.0, 0.06]);
-    let Command::Ssd(s) = parse(&["ssd", "--grades", ""]).unwrap().command else {
-        unreachable!()
-    };
+    let s = ssd(&["--grades", ""]);
     assert!(s.grades.is_empty());
     for bad in [
         &["ssd", "--speeds", "130:20:10"][..],
@@ -157,19 +160,9 @@ fn lists_ranges_and_the_old_range_form() {
 
 #[test]
 fn a_bare_ssd_deceleration_is_in_the_table_units() {
-    let Command::Ssd(s) = parse(&["ssd", "--units", "us", "--decel", "11.2"])
-        .unwrap()
-        .command
-    else {
-        unreachable!()
-    };
+    let s = ssd(&["--units", "us", "--decel", "11.2"]);
     assert_eq!(s.decel.unwrap().display(UnitSystem::Us), 11.2);
-    let Command::Ssd(s) = parse(&["ssd", "--units", "us", "--decel", "3.41376m/s^2"])
-        .unwrap()
-        .command
-    else {
-        unreachable!()
-    };
+    let s = ssd(&["--units", "us", "--decel", "3.41376m/s^2"]);
     // 3.41376 m/s² = 11.2 ft/s²
     assert!((s.decel.unwrap().display(UnitSystem::Us) - 11.2).abs() < 1e-12);
 }
