@@ -121,7 +121,7 @@ pub struct OutputArgs {
     #[arg(long)]
     pub json: bool,
     /// Render the command's diagram as a PNG file.
-    #[arg(long, value_name = "FILE.png")]
+    #[arg(long, value_name = "FILE.png", value_parser = values::png_file)]
     pub plot: Option<PathBuf>,
     /// Batch mode: write <stem>-<command>.csv, .json and .png into DIR.
     #[arg(long, value_name = "DIR", conflicts_with = "output")]

@@ -195,6 +195,16 @@ pub fn plot_size(s: &str) -> Result<(u32, u32), String> {
     Ok((w, h))
 }
 
+/// `--plot FILE.png`: a file name ending in `.png` (vperf writes PNG only).
+pub fn png_file(s: &str) -> Result<std::path::PathBuf, String> {
+    let p = std::path::PathBuf::from(s);
+    if p.extension().is_some_and(|e| e.eq_ignore_ascii_case("png")) {
+        Ok(p)
+    } else {
+        Err("expected a file name ending in .png (vperf writes PNG only)".into())
+    }
+}
+
 /// Most steps of one range: `(END - START) / STEP`.
 pub const MAX_RANGE_STEPS: f64 = 10_000.0;
 
@@ -528,7 +538,7 @@ mod tests {
     }
 
     #[test]
-    fn gear_mf_and_plot_size() {
+    fn gear_mf_and_plot_files() {
         assert_eq!(gear("4"), Ok(3));
         assert!(gear("0").is_err() && gear("-1").is_err() && gear("x").is_err());
         let mf = magic_formula("10, 1.9, 1, 0.97").unwrap();
@@ -538,6 +548,8 @@ mod tests {
         assert!(magic_formula("10,1.9,1,x").is_err());
         assert_eq!(plot_size("1200x800"), Ok((1200, 800)));
         assert!(plot_size("10").is_err() && plot_size("299x800").is_err());
+        assert!(png_file("out/a.PNG").is_ok());
+        assert!(png_file("a.svg").is_err() && png_file("png").is_err());
     }
 
     #[test]

@@ -185,15 +185,6 @@ pub fn emit(
     stem: &str,
     diagram: Option<DiagramFn<'_>>,
 ) -> Result<()> {
-    if let Some(p) = &out.plot {
-        let png = p.extension().is_some_and(|e| e.eq_ignore_ascii_case("png"));
-        if !png {
-            usage!(
-                "--plot: {}: expected a file name ending in .png (vperf writes PNG only)",
-                p.display()
-            );
-        }
-    }
     let batch = match &out.out_dir {
         Some(dir) => {
             std::fs::create_dir_all(dir)
