@@ -33,8 +33,8 @@ impl Error {
     pub fn exit_status(&self) -> u8 {
         match self {
             Error::Usage(_) => 2,
-            Error::Vehicle(v) if v.exit_status() == 2 => 2,
-            Error::Vehicle(_) | Error::Differences(_) | Error::Other(_) => 1,
+            Error::Vehicle(v) => v.exit_status(),
+            Error::Differences(_) | Error::Other(_) => 1,
         }
     }
 

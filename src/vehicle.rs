@@ -73,7 +73,7 @@ pub enum VehicleError {
 
 impl VehicleError {
     /// 1 for an I/O failure, 2 for an invalid file or override.
-    pub fn exit_status(&self) -> i32 {
+    pub fn exit_status(&self) -> u8 {
         match self {
             VehicleError::Io { .. } => 1,
             _ => 2,
