@@ -4,10 +4,9 @@
 //! `accel-curves`).
 //!
 //! After an intended change, re-bless them with
-//! `VPERF_BLESS=1 cargo test --test golden` and review the diff.
+//! `VPERF_BLESS=1 cargo test --test it golden` and review the diff.
 
-mod common;
-use common::{root, vperf};
+use crate::common::{root, vperf};
 
 /// Commands with a golden CSV: the file name after `<example>-`, the
 /// command, and its arguments after the vehicle.
@@ -69,7 +68,7 @@ fn golden_csvs_match() {
     }
     assert!(
         failures.is_empty(),
-        "golden files differ; if the change is intended run `VPERF_BLESS=1 cargo test --test golden`:\n{}",
+        "golden files differ; if the change is intended run `VPERF_BLESS=1 cargo test --test it golden`:\n{}",
         failures.join("\n")
     );
 }

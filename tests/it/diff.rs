@@ -1,8 +1,7 @@
 //! `vperf diff` through the binary: exit statuses 0/1/2 and the report, on
 //! real vperf output perturbed cell by cell.
 
-mod common;
-use common::{csv_rows, scratch, vperf};
+use crate::common::{self, csv_rows, scratch, vperf};
 use std::path::{Path, PathBuf};
 
 /// The traction table of the generic car, written to `dir/name`.

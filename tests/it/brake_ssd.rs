@@ -1,7 +1,6 @@
 //! `brake` and `ssd` through the binary.
 
-mod common;
-use common::{column, vperf};
+use crate::common::{column, vperf};
 
 /// AASHTO Green Book Table 3-1, metric: design speed, brake reaction
 /// distance, braking distance on level, calculated SSD, design SSD.

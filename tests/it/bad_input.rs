@@ -1,8 +1,7 @@
 //! Rejected vehicle files through the binary: exit status 2, one sentence on
 //! stderr naming the file, the TOML path and the line, and no output file.
 
-mod common;
-use common::{scratch, vperf};
+use crate::common::{scratch, vperf};
 
 /// The generic car with `old` replaced by `new` (which must occur once).
 fn edited(old: &str, new: &str) -> String {

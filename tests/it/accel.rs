@@ -2,8 +2,7 @@
 //! elasticity run, US units, the 1/a table, unreachable marks, the vehicle
 //! that cannot move off, and bad options.
 
-mod common;
-use common::{column, csv_rows, vperf, Run};
+use crate::common::{column, csv_rows, vperf, Run};
 use serde_json::Value;
 use vperf::model::accel::AccelOptions;
 use vperf::model::fixtures::generic_car;

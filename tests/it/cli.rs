@@ -1,8 +1,7 @@
 //! The command line through the binary: outputs, units, exit statuses,
 //! batch mode, broken pipes.
 
-mod common;
-use common::{column, scratch, vperf};
+use crate::common::{self, column, scratch, vperf};
 
 #[test]
 fn topspeed_reports_each_gear_and_the_vehicle() {

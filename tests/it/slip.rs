@@ -4,8 +4,7 @@
 //! scaling, agreement with the quasi-static run without wheel spin, and bad
 //! options.
 
-mod common;
-use common::{column, scratch, vperf, Run};
+use crate::common::{column, scratch, vperf, Run};
 use serde_json::Value;
 
 fn ok(args: &[&str]) -> Run {

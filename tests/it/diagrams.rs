@@ -1,8 +1,7 @@
 //! Each command's diagram through the binary: `--plot`, `--plot-size`,
 //! `--out-dir`, reproducible bytes, and a plot that cannot be written.
 
-mod common;
-use common::{scratch, vperf};
+use crate::common::{scratch, vperf};
 use std::collections::HashSet;
 use std::path::Path;
 use vperf::output::plot::PALETTE;

@@ -1,8 +1,7 @@
 //! `vperf tyre`: the Magic Formula curves per surface, custom and vehicle
 //! coefficients, and the least-squares fit to data, through the binary.
 
-mod common;
-use common::{column, scratch, vperf};
+use crate::common::{column, scratch, vperf};
 
 /// `μ(κ) = D sin(C atan(Bκ − E(Bκ − atan Bκ)))`, written out here so the
 /// command is checked against an implementation of its own.

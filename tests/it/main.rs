@@ -1,0 +1,17 @@
+//! vperf's integration tests, one module per command or concern, linked into
+//! one test binary (`cargo test --test it`; a filter such as
+//! `cargo test --test it golden` runs one module).
+
+mod common;
+
+mod accel;
+mod bad_input;
+mod brake_ssd;
+mod cli;
+mod diagrams;
+mod diff;
+mod golden;
+mod plot;
+mod slip;
+mod tyre;
+mod vehicle_file;
