@@ -308,7 +308,7 @@ fn curves_table_and_its_integral() {
     assert_eq!(s["from_speed_kmh"].as_f64(), Some(10.0));
     let want = s["time_to_speed"][0]["time_s"].as_f64().unwrap();
     assert!((t - want).abs() / want < 0.01, "{t} vs {want}");
-    // Without shift time the 1/a integral is the run in time (SPEC §4.6).
+    // Without shift time the 1/a integral is the run in time (docs/model.md §11).
     let run = &json(&["accel", "generic-car", "--from", "10", "--marks", "100"])["summary"];
     let t_run = run["time_to_speed"][0]["time_s"].as_f64().unwrap();
     assert!((t_run - want).abs() / want < 1e-4, "{t_run} vs {want}");
@@ -417,7 +417,8 @@ fn bad_options_are_exit_2_naming_the_option() {
 
 #[test]
 fn a_finer_integration_step_changes_nothing_printed() {
-    // SPEC §4.6: time to 100 km/h within 0.05 % at a ten times finer step.
+    // docs/model.md §11, Convergence: time to 100 km/h within 0.05 % at a ten
+    // times finer step.
     // The default step (no --dt) against a ten times finer one.
     let mark = |extra: &[&str]| {
         let mut a = vec!["accel", "generic-car"];
@@ -442,7 +443,7 @@ fn a_finer_integration_step_changes_nothing_printed() {
 
 #[test]
 fn cee320_mustang_maximum_acceleration_before_wheel_spin() {
-    // Seed CEE 320 (after Mannering): 1989 Mustang, μ = 0.40, overall ratio
+    // Muench's CEE 320 example (after Mannering & Washburn): 1989 Mustang, μ = 0.40, overall ratio
     // ε0 = 3.8. By hand in SI (validation-sources §2.1): W = 1651.076 kg ·
     // 9.81 = 16 197.06 N; F_max = 0.40 W (l_f − f h)/L / (1 − μ h/L) with
     // l_f = 0.43 · 2.5527 m, h = 0.508 m, f = 0.01: 3012.83 N < F_e = 4273.6 N;

@@ -543,8 +543,8 @@ fn a_spinning_launch_does_not_shift_into_a_gear_that_cannot_pull() {
 
 #[test]
 fn the_chalmers_100_m_figures_where_the_data_agree() {
-    // Seed 003, Task 3 (docs/validation.md §4): 100 m from rest, Saab 9-3.
-    // Where the seed's car and the bundled file behave alike (2° dry FWD;
+    // The course assignment's task 3 (docs/validation.md §4): 100 m from
+    // rest, Saab 9-3. Where its car and the bundled file behave alike (2° dry FWD;
     // wet 8° at 0.45 and 0.75) the times agree within 1 %.
     let time = |surface: &str, grade: &str, split: &str| {
         json(&[
@@ -564,15 +564,15 @@ fn the_chalmers_100_m_figures_where_the_data_agree() {
             .as_f64()
             .unwrap()
     };
-    for (surface, grade, split, seed) in [
+    for (surface, grade, split, report) in [
         ("dry", "2deg", "1", 7.27),
         ("wet", "8deg", "0.45", 7.66),
         ("wet", "8deg", "0.75", 8.48),
     ] {
         let t = time(surface, grade, split);
         assert!(
-            ((t - seed) / seed).abs() < 0.01,
-            "{surface} {grade} {split}: {t} vs {seed}"
+            ((t - report) / report).abs() < 0.01,
+            "{surface} {grade} {split}: {t} vs {report}"
         );
     }
 }

@@ -76,7 +76,8 @@ fn surface_and_step_pick_the_rows_and_columns() {
 
 #[test]
 fn custom_coefficients_from_the_command_line() {
-    // The seed's fitted curve: B = 3.67, C = 1.5, D = 0.95, E = −4.
+    // The course assignment's fitted curve (docs/validation.md §4): B = 3.67,
+    // C = 1.5, D = 0.95, E = −4.
     let r = vperf(&["tyre", "--mf", "3.67,1.5,0.95,-4", "--step", "0.1"]);
     assert_eq!(r.status, 0, "{}", r.stderr);
     assert_eq!(r.stdout.lines().next().unwrap(), "slip,mu_custom");
@@ -168,7 +169,8 @@ fn fit_recovers_the_curve_that_made_the_data() {
     let r = vperf(&["tyre", "--fit", p]);
     assert_eq!(r.stdout.lines().next().unwrap(), "slip,mu_data,mu_fit");
     assert_eq!(column(&r.stdout, "mu_data"), column(&r.stdout, "mu_fit"));
-    // The Chalmers way: the initial slope BCD = 12 · 2.3 · 0.82 held.
+    // The course assignment's way (docs/validation.md §4): the initial slope
+    // BCD = 12 · 2.3 · 0.82 held.
     let held = json(&["tyre", "--fit", p, "--slope", "22.632", "--json"]);
     assert!((held["summary"]["C"].as_f64().unwrap() - 2.3).abs() < 1e-4);
     assert!((held["summary"]["slope"].as_f64().unwrap() - 22.632).abs() < 1e-9);

@@ -1,7 +1,7 @@
-//! The vehicle file (SPEC §2): every rejection path names the TOML path and
-//! the line, every unit and tyre form reads to the hand-computed SI value,
-//! overrides keep the file's lines, and the SPEC example is the
-//! `generic_car` fixture.
+//! The vehicle file (docs/vehicle-file.md): every rejection path names the
+//! TOML path and the line, every unit and tyre form reads to the
+//! hand-computed SI value, overrides keep the file's lines, and the annotated
+//! example is the `generic_car` fixture.
 
 use std::path::{Path, PathBuf};
 use vperf::model::fixtures::{electric_car, generic_car};
@@ -10,7 +10,8 @@ use vperf::model::vehicle::{Drive, RollingResistance};
 use vperf::model::Vehicle;
 use vperf::vehicle::{self, Override, VehicleError};
 
-/// The example file of SPEC §2, verbatim.
+/// The generic car with every optional key shown as a comment: the annotated
+/// example the vehicle-file format was designed around, verbatim.
 const EXAMPLE: &str = r#"name = "Generic passenger car"            # required
 source = "where the numbers come from"    # optional, free text
 
@@ -137,7 +138,7 @@ fn close(a: f64, b: f64) -> bool {
 // ---------------------------------------------------------------- round trip
 
 #[test]
-fn spec_example_is_the_generic_car_fixture() {
+fn annotated_example_is_the_generic_car_fixture() {
     let mut v = ok(EXAMPLE);
     let fx = generic_car();
     // Two values are computed, not written: l_f = (1 − 0.55) · 2.60 and
@@ -192,7 +193,7 @@ fn electric_fixture_from_a_file() {
 
 #[test]
 fn non_positive_mass() {
-    // The message of SPEC §2 / the error contract, word for word.
+    // The error contract (docs/vehicle-file.md, Errors), word for word.
     let t = edit("mass = ", "mass = -5");
     assert_eq!(
         err(&t),
