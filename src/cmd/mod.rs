@@ -18,7 +18,7 @@ use crate::diagram::Conditions;
 use crate::model::surface;
 use crate::model::{Road, Vehicle};
 use crate::output::plot::{self, Figure};
-use crate::output::report::Report;
+use crate::output::table::Output;
 use crate::output::units::{Quantity, UnitSystem};
 use crate::output::write;
 use crate::units;
@@ -234,7 +234,9 @@ pub fn conditions(args: &RoadArgs, road: &Road, units_out: UnitSystem) -> Condit
     }
 }
 
-/// Writes the report as the output options ask: CSV or JSON to `-o` or
+/// Writes a command's result (a typed result as
+/// [`crate::output::table::Exported`], or accel's legacy
+/// [`crate::output::report::Report`]) as the output options ask: CSV or JSON to `-o` or
 /// standard output, the diagram to `--plot`, and in batch mode
 /// `<stem>-<command>.csv`, `.json` and `.png` into `--out-dir`.
 ///
@@ -243,7 +245,7 @@ pub fn conditions(args: &RoadArgs, road: &Road, units_out: UnitSystem) -> Condit
 /// that does not exist) leaves no file at all, and nothing on standard
 /// output either.
 pub fn emit(
-    report: &Report,
+    report: &dyn Output,
     out: &OutputArgs,
     stem: &str,
     diagram: Option<DiagramFn<'_>>,
@@ -261,7 +263,7 @@ pub fn emit(
         Some(dir) => {
             std::fs::create_dir_all(dir)
                 .with_context(|| format!("cannot create the output folder {}", dir.display()))?;
-            Some(dir.join(format!("{stem}-{}", report.command)))
+            Some(dir.join(format!("{stem}-{}", report.command())))
         }
         None => None,
     };
@@ -298,7 +300,7 @@ pub fn emit(
     let mut staged = Vec::new();
     if let Some(first) = plots.first() {
         let Some(build) = diagram else {
-            usage!("--plot: the {} command has no diagram", report.command);
+            usage!("--plot: the {} command has no diagram", report.command());
         };
         let mut fig = build();
         fig.size = out.plot_size;

@@ -1,4 +1,4 @@
-//! `vperf traction`: the tractive-force diagram as a table (SPEC §3).
+//! `vperf traction`: the tractive-force diagram as a table (docs/model.md).
 //!
 //! Rows on a speed grid from 0 to the top gear's end: engine-limited force
 //! per gear, the best-gear envelope, the adhesion limit, the force available
@@ -8,7 +8,8 @@ use super::{emit, grade_label, grade_list, load_vehicle, road, speed_grid};
 use crate::cli::TractionArgs;
 use crate::diagram;
 use crate::model::Vehicle;
-use crate::output::report::{Cell, Column, Report, Summary, Table};
+use crate::output::report::Summary;
+use crate::output::table::{Col, Column, Document, Exported, Tabular};
 use crate::output::units::{Quantity, UnitSystem};
 use anyhow::Result;
 
@@ -17,7 +18,7 @@ pub fn run(args: &TractionArgs) -> Result<()> {
     let loaded = load_vehicle(&c.vehicle, &c.out)?;
     let road = road(&c.road, c.out.units)?;
     let grades = grade_list("--grades", &args.grades)?;
-    let report = build(
+    let result = build(
         &loaded.vehicle,
         &road,
         &grades,
@@ -25,81 +26,164 @@ pub fn run(args: &TractionArgs) -> Result<()> {
         c.out.units,
     )?;
     let cond = super::conditions(&c.road, &road, c.out.units);
-    let plot = || diagram::traction::figure(&report, &loaded.vehicle, &road, &grades, &cond);
-    emit(&report, &c.out, &loaded.stem, Some(&plot))
+    let plot = || diagram::traction::figure(&result, &loaded.vehicle, &road, &cond);
+    emit(
+        &Exported::new(&result, c.out.units),
+        &c.out,
+        &loaded.stem,
+        Some(&plot),
+    )
 }
 
-/// The report of the traction command.
+/// The result of the traction command (SI).
+#[derive(Debug, Clone, PartialEq)]
+pub struct TractionResult {
+    pub vehicle: String,
+    /// The `--grades` of the resistance columns, fractions `G`, in order.
+    pub grades: Vec<f64>,
+    pub rows: Vec<TractionRow>,
+    pub summary: TractionSummary,
+}
+
+/// One speed of the traction table (N, m/s).
+#[derive(Debug, Clone, PartialEq)]
+pub struct TractionRow {
+    pub speed: f64,
+    /// Engine-limited force per gear; `None` outside the gear's speed range.
+    pub gears: Vec<Option<f64>>,
+    /// The best gear's force.
+    pub envelope: Option<f64>,
+    pub adhesion_limit: f64,
+    /// The force at the road: the envelope capped by adhesion.
+    pub available: Option<f64>,
+    /// Resistance on each of [`TractionResult::grades`].
+    pub resistance: Vec<f64>,
+}
+
+/// The summary of the traction command (SI).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TractionSummary {
+    /// Top speed on the run's road, m/s, and its gear (index from 0).
+    pub top_speed: Option<f64>,
+    pub top_speed_gear: Option<usize>,
+    /// The largest force at the road on the grid, N.
+    pub max_available: f64,
+    pub adhesion_limit_at_rest: f64,
+    pub drive: &'static str,
+    pub gears: usize,
+}
+
+impl Tabular for TractionResult {
+    type Row = TractionRow;
+    fn rows(&self) -> &[TractionRow] {
+        &self.rows
+    }
+    fn columns(&self) -> Vec<Col<'_, TractionRow>> {
+        let force = |name: String| Column::new(name, Quantity::Force);
+        let mut c = vec![Col::new(
+            Column::new("speed", Quantity::Speed),
+            |r: &TractionRow| r.speed.into(),
+        )];
+        c.extend((0..self.summary.gears).map(|g| {
+            Col::new(force(format!("gear{}", g + 1)), move |r: &TractionRow| {
+                r.gears[g].into()
+            })
+        }));
+        c.push(Col::new(force("envelope".into()), |r: &TractionRow| {
+            r.envelope.into()
+        }));
+        c.push(Col::new(
+            force("adhesion_limit".into()),
+            |r: &TractionRow| r.adhesion_limit.into(),
+        ));
+        c.push(Col::new(force("available".into()), |r: &TractionRow| {
+            r.available.into()
+        }));
+        c.extend(self.grades.iter().enumerate().map(|(i, &g)| {
+            Col::new(
+                force(format!("resistance_{}pct", grade_label(g))),
+                move |r: &TractionRow| r.resistance[i].into(),
+            )
+        }));
+        c
+    }
+}
+
+impl Document for TractionResult {
+    fn command(&self) -> &'static str {
+        "traction"
+    }
+    fn vehicle(&self) -> &str {
+        &self.vehicle
+    }
+    fn summary(&self, s: &mut Summary) {
+        let m = &self.summary;
+        s.num("top_speed", Quantity::Speed, m.top_speed)
+            .gear("top_speed_gear", m.top_speed_gear)
+            .num("max_available", Quantity::Force, Some(m.max_available))
+            .num(
+                "adhesion_limit_at_rest",
+                Quantity::Force,
+                Some(m.adhesion_limit_at_rest),
+            )
+            .text("drive", Some(m.drive))
+            .value("gears", m.gears.into());
+    }
+}
+
+/// The traction table on a speed grid of `step` (display units) and its
+/// summary.
 pub fn build(
     v: &Vehicle,
     road: &crate::model::Road,
     grades: &[f64],
     step: f64,
     units: UnitSystem,
-) -> Result<Report> {
+) -> Result<TractionResult> {
     let gears = v.transmission.gears();
     let top_end = v.gear_speed_range(gears - 1).1;
     let grid = speed_grid(step, top_end, units)?;
 
-    let mut columns = vec![Column::new("speed", Quantity::Speed)];
-    columns.extend((1..=gears).map(|g| Column::new(format!("gear{g}"), Quantity::Force)));
-    columns.push(Column::new("envelope", Quantity::Force));
-    columns.push(Column::new("adhesion_limit", Quantity::Force));
-    columns.push(Column::new("available", Quantity::Force));
-    columns.extend(
-        grades
-            .iter()
-            .map(|&g| Column::new(format!("resistance_{}pct", grade_label(g)), Quantity::Force)),
-    );
-    let mut table = Table::new(columns);
-
     let mut max_force: f64 = 0.0;
-    for &speed in &grid {
-        let mut row: Vec<Cell> = Vec::with_capacity(table.columns.len());
-        row.push(Cell::Num(speed));
-        let mut envelope: Option<f64> = None;
-        for g in 0..gears {
-            let f = v.engine_force(g, speed);
-            if let Some(f) = f {
-                envelope = Some(envelope.map_or(f, |e| e.max(f)));
+    let rows = grid
+        .iter()
+        .map(|&speed| {
+            let forces: Vec<Option<f64>> = (0..gears).map(|g| v.engine_force(g, speed)).collect();
+            let envelope = forces
+                .iter()
+                .flatten()
+                .fold(None, |e: Option<f64>, &f| Some(e.map_or(f, |e| e.max(f))));
+            let limit = v.adhesion_limit(speed, road);
+            let available = envelope.map(|e| e.min(limit));
+            if let Some(a) = available {
+                max_force = max_force.max(a);
             }
-            row.push(f.into());
-        }
-        let limit = v.adhesion_limit(speed, road);
-        let available = envelope.map(|e| e.min(limit));
-        if let Some(a) = available {
-            max_force = max_force.max(a);
-        }
-        row.push(envelope.into());
-        row.push(limit.into());
-        row.push(available.into());
-        for &g in grades {
-            row.push(v.resistance(speed, &road.with_grade(g)).total().into());
-        }
-        table.push(row);
-    }
+            TractionRow {
+                speed,
+                gears: forces,
+                envelope,
+                adhesion_limit: limit,
+                available,
+                resistance: grades
+                    .iter()
+                    .map(|&g| v.resistance(speed, &road.with_grade(g)).total())
+                    .collect(),
+            }
+        })
+        .collect();
 
-    let mut s = Summary::new(units);
     let top = v.top_speed(road);
-    s.num("top_speed", Quantity::Speed, top.map(|t| t.speed))
-        .value(
-            "top_speed_gear",
-            top.map(|t| (t.gear + 1).into())
-                .unwrap_or(serde_json::Value::Null),
-        )
-        .num("max_available", Quantity::Force, Some(max_force))
-        .num(
-            "adhesion_limit_at_rest",
-            Quantity::Force,
-            Some(v.adhesion_limit(0.0, road)),
-        )
-        .value("drive", v.transmission.drive.name().into())
-        .value("gears", gears.into());
-    Ok(Report {
+    Ok(TractionResult {
         vehicle: v.name.clone(),
-        command: "traction",
-        units,
-        summary: s.into_value(),
-        table,
+        grades: grades.to_vec(),
+        rows,
+        summary: TractionSummary {
+            top_speed: top.map(|t| t.speed),
+            top_speed_gear: top.map(|t| t.gear),
+            max_available: max_force,
+            adhesion_limit_at_rest: v.adhesion_limit(0.0, road),
+            drive: v.transmission.drive.name(),
+            gears,
+        },
     })
 }

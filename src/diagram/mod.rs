@@ -1,17 +1,19 @@
-//! The diagram of each command (SPEC §3), as a [`Figure`] for
+//! The diagram of each command (docs/diagrams.md), as a [`Figure`] for
 //! [`crate::output::plot::render_png`].
 //!
-//! One module per command; each `figure` function is pure: it reads what the
-//! command computed (its [`Report`], in SI, plus the vehicle and road where
-//! the table lacks a curve) and returns the figure in the run's display
-//! units. No I/O and no font here: the command hands the builder to
-//! [`crate::cmd::emit`], which calls it only when a plot is asked for.
+//! One module per command; each `figure` function is pure: it reads the
+//! command's typed result (SI, its fields by name: `r.summary.top_speed`,
+//! `row.envelope`), plus the vehicle and road where the result lacks a
+//! curve, and returns the figure in the run's display units. No I/O and no
+//! font here: the command hands the builder to [`crate::cmd::emit`], which
+//! calls it only when a plot is asked for.
 //!
-//! Adding a diagram for another command (`accel`): write `diagram/accel.rs`
-//! with `pub fn figure(report: &Report, …, c: &Conditions) -> Figure`, built
-//! from the helpers below ([`points`], [`axis`], [`title`], [`Conditions`]),
-//! add `pub mod accel;` here, and in `cmd/accel.rs` pass
-//! `Some(&|| diagram::accel::figure(&report, …, &conditions))` to `emit`.
+//! Adding a diagram for a command: write `diagram/<command>.rs` with
+//! `pub fn figure(r: &<Command>Result, …, c: &Conditions) -> Figure`, built
+//! from the helpers below ([`curve`], [`display`], [`axis`], [`title`],
+//! [`Conditions`]), add `pub mod <command>;` here, and in `cmd/<command>.rs`
+//! pass `Some(&|| diagram::<command>::figure(&result, …, &conditions))` to
+//! `emit`.
 //!
 //! How to read each diagram: `docs/diagrams.md`.
 
@@ -161,7 +163,23 @@ pub fn grade_text(g: f64, sign: bool) -> String {
     }
 }
 
-/// The index of the column named `base`.
+/// The points `(x(row), y(row))` of some rows; a NaN coordinate (a value
+/// not defined) breaks the line there.
+pub fn curve<R>(rows: &[R], x: impl Fn(&R) -> f64, y: impl Fn(&R) -> f64) -> Vec<(f64, f64)> {
+    rows.iter().map(|r| (x(r), y(r))).collect()
+}
+
+/// The SI value `x` of quantity `q` in display units; NaN when not defined
+/// (a gap in a curve).
+pub fn display(q: Quantity, x: Option<f64>, u: UnitSystem) -> f64 {
+    x.map_or(f64::NAN, |x| q.convert(x, u))
+}
+
+// LEGACY: the helpers below read a dynamic `Report` back by column and key
+// name. Only the accel diagram still uses them; they go when accel has a
+// typed result.
+
+/// The index of the column named `base` (legacy, accel only).
 pub fn column(report: &Report, base: &str) -> Option<usize> {
     report.table.columns.iter().position(|c| c.base == base)
 }

@@ -1,74 +1,70 @@
-//! The tractive-force diagram (SPEC §3 `traction`): engine-limited force per
+//! The tractive-force diagram (`vperf traction`, docs/diagrams.md): engine-limited force per
 //! gear against speed, the best-gear envelope under them, the adhesion
 //! limit, the resistance on each of `--grades`, and the top speed where the
 //! force at the road meets the resistance of the run's road.
 
 use super::{
-    axis, column, columns_like, gear_columns, grade_text, last_visible, max_y, min_y, points,
-    points_of, round_up, title, trimmed, Conditions, ENVELOPE, REFERENCE_GREY,
+    axis, curve, display, grade_text, last_visible, max_y, min_y, round_up, title, trimmed,
+    Conditions, ENVELOPE, REFERENCE_GREY,
 };
+use crate::cmd::traction::{TractionResult, TractionRow};
 use crate::model::{Road, Vehicle};
 use crate::output::plot::{Chart, Figure, Note, Series, Style};
-use crate::output::report::Report;
 use crate::output::units::Quantity;
 
-/// The figure of a `traction` report; `grades` are the `--grades` of its
-/// resistance columns, in column order, and `road` the run's road (its
-/// grade and wind set the top speed).
-pub fn figure(report: &Report, v: &Vehicle, road: &Road, grades: &[f64], c: &Conditions) -> Figure {
-    let u = report.units;
+/// The figure of a `traction` result on `road`, the run's road (its grade
+/// and wind set the top speed).
+pub fn figure(r: &TractionResult, v: &Vehicle, road: &Road, c: &Conditions) -> Figure {
+    let u = c.units;
     let mut chart = Chart::new(
-        title("Tractive force", &report.vehicle),
+        title("Tractive force", &r.vehicle),
         axis("speed", Quantity::Speed, u),
         axis("tractive force", Quantity::Force, u),
     );
     chart.subtitle = c.describe();
+    let speed = |row: &TractionRow| Quantity::Speed.convert(row.speed, u);
+    let force = |x: Option<f64>| display(Quantity::Force, x, u);
 
     // The envelope first, wide and light, so each gear's curve runs on top
     // of it in its own colour and the envelope shows as a band along the
     // best gear.
-    let envelope = points(report, "speed", "envelope");
+    let envelope = curve(&r.rows, speed, |row| force(row.envelope));
     chart.push(Series::new(
         "envelope (best gear)",
         envelope.clone(),
         Style::new(ENVELOPE).width(11),
     ));
-    for (gear, col) in gear_columns(report) {
-        if let Some(speed) = column(report, "speed") {
-            chart.push(Series::new(
-                format!("gear {gear}"),
-                points_of(report, speed, col),
-                Style::gear(gear),
-            ));
-        }
+    for g in 0..r.summary.gears {
+        chart.push(Series::new(
+            format!("gear {}", g + 1),
+            curve(&r.rows, speed, |row| force(row.gears[g])),
+            Style::gear(g + 1),
+        ));
     }
-    let adhesion = points(report, "speed", "adhesion_limit");
+    let adhesion = curve(&r.rows, speed, |row| force(Some(row.adhesion_limit)));
     chart.push(Series::new(
         "adhesion limit",
         adhesion.clone(),
         Style::reference().width(3),
     ));
 
-    // Resistance curves: the table's columns, plus the run's own road when
-    // its grade is not among them (the top speed lies on that curve).
-    let mut resistances: Vec<(f64, Vec<(f64, f64)>)> = Vec::new();
-    if let Some(speed) = column(report, "speed") {
-        for (&g, col) in grades
-            .iter()
-            .zip(columns_like(report, "resistance_", "pct"))
-        {
-            resistances.push((g, points_of(report, speed, col)));
-        }
-    }
-    if !grades.iter().any(|&g| (g - road.grade).abs() < 1e-12) {
-        let pts = points(report, "speed", "speed")
-            .into_iter()
-            .map(|(x, _)| {
-                let s = Quantity::Speed.to_si(x, u);
-                let f = v.resistance(s, road).total();
-                (x, Quantity::Force.convert(f, u))
-            })
-            .collect();
+    // Resistance curves: the table's, plus the run's own road when its
+    // grade is not among them (the top speed lies on that curve).
+    let mut resistances: Vec<(f64, Vec<(f64, f64)>)> = r
+        .grades
+        .iter()
+        .enumerate()
+        .map(|(i, &g)| {
+            (
+                g,
+                curve(&r.rows, speed, |row| force(Some(row.resistance[i]))),
+            )
+        })
+        .collect();
+    if !r.grades.iter().any(|&g| (g - road.grade).abs() < 1e-12) {
+        let pts = curve(&r.rows, speed, |row| {
+            force(Some(v.resistance(row.speed, road).total()))
+        });
         resistances.push((road.grade, pts));
     }
 
@@ -93,7 +89,7 @@ pub fn figure(report: &Report, v: &Vehicle, road: &Road, grades: &[f64], c: &Con
     };
     chart.y_range = Some((y_min, y_max));
     // Room right of the curves' ends for the grade labels.
-    let x_end = points(report, "speed", "speed").last().map_or(1.0, |p| p.0);
+    let x_end = r.rows.last().map_or(1.0, speed);
     let x_max = super::round_up_in(1.08 * x_end, 20);
     chart.x_range = Some((0.0, x_max));
 
@@ -123,12 +119,13 @@ pub fn figure(report: &Report, v: &Vehicle, road: &Road, grades: &[f64], c: &Con
         ));
     }
 
-    if let Some(speed) = super::summary_number(report, "top_speed", Quantity::Speed) {
-        let s = Quantity::Speed.to_si(speed, u);
-        let force = Quantity::Force.convert(v.resistance(s, road).total(), u);
-        let gear = report.summary["top_speed_gear"]
-            .as_u64()
-            .map_or(String::new(), |g| format!(", gear {g}"));
+    if let Some(top) = r.summary.top_speed {
+        let speed = Quantity::Speed.convert(top, u);
+        let force = Quantity::Force.convert(v.resistance(top, road).total(), u);
+        let gear = r
+            .summary
+            .top_speed_gear
+            .map_or(String::new(), |g| format!(", gear {}", g + 1));
         let text = format!("{} {}", trimmed(speed, 1), super::unit(Quantity::Speed, u));
         super::mark_on_axis(
             &mut chart,
@@ -149,13 +146,13 @@ mod tests {
     use crate::output::plot::Colour;
     use crate::output::units::UnitSystem;
 
-    fn conditions(road: &Road) -> Conditions {
+    fn conditions(road: &Road, units: UnitSystem) -> Conditions {
         Conditions {
             surface: Some("dry".into()),
             mu: road.mu,
             grade: road.grade,
             wind: road.wind,
-            units: UnitSystem::Si,
+            units,
         }
     }
 
@@ -165,7 +162,7 @@ mod tests {
         let road = Road::level(1.0);
         let grades = [0.0, 0.05, 0.12];
         let report = cmd::traction::build(&v, &road, &grades, 1.0, UnitSystem::Si).unwrap();
-        let fig = figure(&report, &v, &road, &grades, &conditions(&road));
+        let fig = figure(&report, &v, &road, &conditions(&road, UnitSystem::Si));
         let chart = &fig.panels[0];
         let names: Vec<&str> = chart.series.iter().map(|s| s.name.as_str()).collect();
         for g in 1..=5 {
@@ -200,13 +197,13 @@ mod tests {
             "{force} vs {expect}"
         );
         assert_eq!(
+            report.summary.top_speed.map(|t| t * 3.6),
             Some(speed_kmh),
-            report.summary["top_speed_kmh"].as_f64(),
             "marker at the summary's top speed"
         );
         // Gear 1's curve is the table's gear1 column in km/h and N.
         let g1 = chart.series.iter().find(|s| s.name == "gear 1").unwrap();
-        assert_eq!(g1.points.len(), report.table.rows.len());
+        assert_eq!(g1.points.len(), report.rows.len());
         assert_eq!(g1.style.colour, Colour::Palette(0));
     }
 
@@ -216,7 +213,7 @@ mod tests {
         let road = Road::level(1.0).with_grade(0.03);
         let grades = [0.0];
         let report = cmd::traction::build(&v, &road, &grades, 5.0, UnitSystem::Us).unwrap();
-        let fig = figure(&report, &v, &road, &grades, &conditions(&road));
+        let fig = figure(&report, &v, &road, &conditions(&road, UnitSystem::Us));
         let chart = &fig.panels[0];
         // The road's 3 % after the listed level road, labelled "3 %".
         let resist: Vec<_> = chart

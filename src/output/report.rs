@@ -1,62 +1,18 @@
-//! A command's result as one value: summary and table, SI inside, written as
-//! CSV (fixed decimals per column) or JSON (full precision).
+//! The summary builder ([`Summary`]: unit-suffixed keys, converted values)
+//! that every result's summary is written with, and the LEGACY dynamic
+//! result: [`Report`], a summary `Value` and a [`Table`] of [`Cell`]s.
+//!
+//! Legacy: only `accel` still builds a [`Report`]; every other command
+//! returns a typed result written through [`super::table`]. Once `accel`
+//! has a typed result too, [`Report`], [`Table`] and [`Cell`] go.
 
+use super::table::{json_entry, CsvCells, JsonHead, Output, Val};
 use super::units::{Quantity, UnitSystem};
 use serde::ser::{Serialize, SerializeMap, SerializeSeq, Serializer};
 use serde_json::{json, Map, Value};
 use std::io::{self, Write};
 
-/// One column: its base name (`speed`, `gear1`), its quantity (which gives
-/// the unit suffix and the conversion) and its CSV decimals.
-#[derive(Debug, Clone)]
-pub struct Column {
-    pub base: String,
-    pub quantity: Quantity,
-    pub decimals: usize,
-    /// The cells are already in display units (AASHTO's own km/h–m or
-    /// mph–ft arithmetic); only the name follows the quantity.
-    pub in_display_units: bool,
-}
-
-impl Column {
-    pub fn new(base: impl Into<String>, quantity: Quantity) -> Column {
-        Column {
-            base: base.into(),
-            quantity,
-            decimals: quantity.decimals(),
-            in_display_units: false,
-        }
-    }
-    /// A column whose cells are already in display units, with `decimals`.
-    pub fn display(base: impl Into<String>, quantity: Quantity, decimals: usize) -> Column {
-        Column {
-            base: base.into(),
-            quantity,
-            decimals,
-            in_display_units: true,
-        }
-    }
-    /// The SI value `x` in this column's display unit.
-    pub fn convert(&self, x: f64, units: UnitSystem) -> f64 {
-        if self.in_display_units {
-            x
-        } else {
-            self.quantity.convert(x, units)
-        }
-    }
-    /// A column of plain numbers written with `decimals` decimals.
-    pub fn plain(base: impl Into<String>, decimals: usize) -> Column {
-        Column {
-            base: base.into(),
-            quantity: Quantity::Plain,
-            decimals,
-            in_display_units: false,
-        }
-    }
-    pub fn name(&self, units: UnitSystem) -> String {
-        self.quantity.name(&self.base, units)
-    }
-}
+pub use super::table::Column;
 
 /// A table cell: SI number, text, or not defined (empty in CSV, null in JSON).
 #[derive(Debug, Clone, PartialEq)]
@@ -144,6 +100,36 @@ impl Summary {
         self.map.insert(key.to_string(), v);
         self
     }
+    /// `base_<unit>` of a value already in display units.
+    pub fn display(&mut self, base: &str, q: Quantity, x: f64) -> &mut Self {
+        self.value(&q.name(base, self.units), x.into())
+    }
+    /// A gear by its index from 0, written as its number from 1 (`null`
+    /// when `None`).
+    pub fn gear(&mut self, key: &str, index: Option<usize>) -> &mut Self {
+        self.value(key, index.map_or(Value::Null, |g| (g + 1).into()))
+    }
+    /// A text, `null` when `None`.
+    pub fn text(&mut self, key: &str, t: Option<&str>) -> &mut Self {
+        self.value(key, t.map_or(Value::Null, Value::from))
+    }
+    /// A list of objects, each written by `item` with the same unit rules.
+    pub fn list<T>(
+        &mut self,
+        key: &str,
+        items: impl IntoIterator<Item = T>,
+        item: impl Fn(&T, &mut Summary),
+    ) -> &mut Self {
+        let list = items
+            .into_iter()
+            .map(|x| {
+                let mut o = self.object();
+                item(&x, &mut o);
+                o.into_value()
+            })
+            .collect();
+        self.value(key, Value::Array(list))
+    }
     /// A nested object with the same unit rules.
     pub fn object(&self) -> Summary {
         Summary::new(self.units)
@@ -166,79 +152,76 @@ pub struct Report {
 /// Formats `x` with `decimals` decimals; `-0.000` is written `0.000` so that
 /// tiny negative noise does not change a golden file.
 pub fn fixed(x: f64, decimals: usize) -> String {
-    let s = format!("{x:.decimals$}");
-    if s.starts_with('-') && s[1..].chars().all(|c| c == '0' || c == '.') {
-        s[1..].to_string()
-    } else {
-        s
-    }
+    let mut s = String::new();
+    super::table::push_fixed(&mut s, x, decimals);
+    s
 }
 
-/// The I/O error inside a CSV error, so a broken pipe stays recognisable.
-fn csv_io(e: csv::Error) -> io::Error {
-    match e.into_kind() {
-        csv::ErrorKind::Io(e) => e,
-        other => io::Error::other(format!("{other:?}")),
+impl Cell {
+    /// The cell as the typed exporters read one.
+    fn val(&self) -> Val<'_> {
+        match self {
+            Cell::Num(x) => Val::Num(*x),
+            Cell::Int(i) => Val::Int(*i),
+            Cell::Text(s) => Val::Text(s),
+            Cell::Empty => Val::Empty,
+        }
     }
 }
 
 impl Report {
     /// CSV: header row of unit-suffixed names, then the rows.
     pub fn write_csv<W: Write>(&self, out: W) -> io::Result<()> {
-        let mut w = csv::Writer::from_writer(out);
-        let u = self.units;
-        w.write_record(self.table.columns.iter().map(|c| c.name(u)))
-            .map_err(csv_io)?;
-        let mut record: Vec<String> = Vec::with_capacity(self.table.columns.len());
+        let mut w = CsvCells::new(out, &self.table.columns, self.units)?;
         for row in &self.table.rows {
-            record.clear();
             for (cell, col) in row.iter().zip(&self.table.columns) {
-                record.push(match cell {
-                    // Never "NaN" or "inf" in a table: not defined is empty.
-                    Cell::Num(x) if !x.is_finite() => String::new(),
-                    Cell::Num(x) => fixed(col.convert(*x, u), col.decimals),
-                    Cell::Int(i) => i.to_string(),
-                    Cell::Text(s) => s.clone(),
-                    Cell::Empty => String::new(),
-                });
+                w.cell(col, cell.val())?;
             }
-            w.write_record(&record).map_err(csv_io)?;
+            w.end_row()?;
         }
         w.flush()
     }
 
-    /// The JSON document of SPEC §3, full-precision numbers.
+    /// The JSON document (vehicle, command, units, summary, rows),
+    /// full-precision numbers.
     pub fn to_json(&self) -> Value {
-        serde_json::to_value(JsonDocument {
-            report: self,
-            names: self.column_names(),
-        })
-        .unwrap_or(Value::Null)
+        serde_json::to_value(self.document()).unwrap_or(Value::Null)
     }
 
-    /// Column names with their unit suffixes, in table order.
-    fn column_names(&self) -> Vec<String> {
-        self.table
-            .columns
-            .iter()
-            .map(|c| c.name(self.units))
-            .collect()
+    fn document(&self) -> JsonDocument<'_> {
+        JsonDocument {
+            report: self,
+            names: self
+                .table
+                .columns
+                .iter()
+                .map(|c| c.name(self.units))
+                .collect(),
+        }
     }
 
     /// The JSON document, serialised straight from the table (no
     /// intermediate `Value` per row: a long accel run has thousands).
     pub fn write_json<W: Write>(&self, mut out: W) -> io::Result<()> {
-        let doc = JsonDocument {
-            report: self,
-            names: self.column_names(),
-        };
-        serde_json::to_writer_pretty(&mut out, &doc)?;
+        serde_json::to_writer_pretty(&mut out, &self.document())?;
         out.write_all(b"\n")?;
         out.flush()
     }
 }
 
-/// SPEC §3's JSON: vehicle, command, units, summary, rows.
+impl Output for Report {
+    fn command(&self) -> &'static str {
+        self.command
+    }
+    fn write_csv(&self, out: &mut dyn Write) -> io::Result<()> {
+        Report::write_csv(self, out)
+    }
+    fn write_json(&self, out: &mut dyn Write) -> io::Result<()> {
+        Report::write_json(self, out)
+    }
+}
+
+/// The JSON document of a [`Report`].
 struct JsonDocument<'a> {
     report: &'a Report,
     names: Vec<String>,
@@ -248,10 +231,13 @@ impl Serialize for JsonDocument<'_> {
     fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
         let r = self.report;
         let mut m = s.serialize_map(Some(5))?;
-        m.serialize_entry("vehicle", &r.vehicle)?;
-        m.serialize_entry("command", r.command)?;
-        m.serialize_entry("units", r.units.name())?;
-        m.serialize_entry("summary", &r.summary)?;
+        JsonHead {
+            vehicle: &r.vehicle,
+            command: r.command,
+            units: r.units,
+            summary: &r.summary,
+        }
+        .entries(&mut m)?;
         m.serialize_entry("rows", &JsonRows(self))?;
         m.end()
     }
@@ -280,16 +266,7 @@ impl Serialize for JsonRow<'_> {
         let r = self.doc.report;
         let mut m = s.serialize_map(Some(self.row.len()))?;
         for ((cell, col), name) in self.row.iter().zip(&r.table.columns).zip(&self.doc.names) {
-            match cell {
-                // A value that cannot be written as a JSON number is null.
-                Cell::Num(x) => m.serialize_entry(
-                    name,
-                    &Some(col.convert(*x, r.units)).filter(|v| v.is_finite()),
-                )?,
-                Cell::Int(i) => m.serialize_entry(name, i)?,
-                Cell::Text(t) => m.serialize_entry(name, t)?,
-                Cell::Empty => m.serialize_entry(name, &None::<f64>)?,
-            }
+            json_entry(&mut m, name, col, cell.val(), r.units)?;
         }
         m.end()
     }

@@ -1,0 +1,582 @@
+//! Typed results as tables: each command's result declares its columns once
+//! ([`Tabular::columns`]: name, quantity, decimals and the accessor of the
+//! cell, side by side), and the CSV and JSON exporters here are generic over
+//! that declaration, so a header and its cells cannot disagree.
+//!
+//! Values inside a result are SI; conversion to the display units happens
+//! only here, when a cell or a summary value is written. CSV cells have
+//! fixed decimals per column (byte-stable files); JSON numbers have full
+//! precision. A cell that is not defined is empty in CSV and `null` in JSON.
+//!
+//! Writing a result: implement [`Tabular`] (rows and columns) and
+//! [`Document`] (command, vehicle, summary) for it, then hand
+//! [`Exported::new`]`(&result, units)` to [`crate::cmd::emit`].
+
+use super::report::Summary;
+use super::units::{Quantity, UnitSystem};
+use serde::ser::{Serialize, SerializeMap, SerializeSeq, Serializer};
+use std::fmt::Write as _;
+use std::io::{self, Write};
+
+/// One column: its base name (`speed`, `gear1`), its quantity (which gives
+/// the unit suffix and the conversion) and its CSV decimals.
+#[derive(Debug, Clone)]
+pub struct Column {
+    pub base: String,
+    pub quantity: Quantity,
+    pub decimals: usize,
+    /// The cells are already in display units (AASHTO's own km/h–m or
+    /// mph–ft arithmetic); only the name follows the quantity.
+    pub in_display_units: bool,
+}
+
+impl Column {
+    /// A column of SI values of `quantity`, with the quantity's decimals.
+    pub fn new(base: impl Into<String>, quantity: Quantity) -> Column {
+        Column {
+            base: base.into(),
+            quantity,
+            decimals: quantity.decimals(),
+            in_display_units: false,
+        }
+    }
+    /// A column whose cells are already in display units, with `decimals`.
+    pub fn display(base: impl Into<String>, quantity: Quantity, decimals: usize) -> Column {
+        Column {
+            base: base.into(),
+            quantity,
+            decimals,
+            in_display_units: true,
+        }
+    }
+    /// A column of plain numbers written with `decimals` decimals.
+    pub fn plain(base: impl Into<String>, decimals: usize) -> Column {
+        Column {
+            base: base.into(),
+            quantity: Quantity::Plain,
+            decimals,
+            in_display_units: false,
+        }
+    }
+    /// The SI value `x` in this column's display unit.
+    pub fn convert(&self, x: f64, units: UnitSystem) -> f64 {
+        if self.in_display_units {
+            x
+        } else {
+            self.quantity.convert(x, units)
+        }
+    }
+    /// The header: `base_<unit>` (`speed_kmh`), or `base` for plain numbers.
+    pub fn name(&self, units: UnitSystem) -> String {
+        self.quantity.name(&self.base, units)
+    }
+}
+
+/// One cell as its accessor reads it from a row: an SI number, a count, a
+/// text, or not defined. A number that is not finite is not defined.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Val<'a> {
+    Num(f64),
+    /// A count or index (a gear), written without decimals.
+    Int(i64),
+    Text(&'a str),
+    Empty,
+}
+
+impl From<f64> for Val<'_> {
+    fn from(x: f64) -> Self {
+        Val::Num(x)
+    }
+}
+
+impl From<Option<f64>> for Val<'_> {
+    fn from(x: Option<f64>) -> Self {
+        x.map_or(Val::Empty, Val::Num)
+    }
+}
+
+impl<'a> From<&'a str> for Val<'a> {
+    fn from(s: &'a str) -> Self {
+        Val::Text(s)
+    }
+}
+
+/// The accessor of a column: the cell of one row.
+type Get<'a, R> = Box<dyn for<'r> Fn(&'r R) -> Val<'r> + 'a>;
+
+/// A column declaration: how the column is written and how its cell is read
+/// from a row, declared together.
+pub struct Col<'a, R> {
+    pub spec: Column,
+    get: Get<'a, R>,
+}
+
+impl<'a, R> Col<'a, R> {
+    /// The column `spec` whose cell of a row is `get(row)`.
+    pub fn new<F>(spec: Column, get: F) -> Col<'a, R>
+    where
+        F: for<'r> Fn(&'r R) -> Val<'r> + 'a,
+    {
+        Col {
+            spec,
+            get: Box::new(get),
+        }
+    }
+    /// The cell of `row`.
+    pub fn get<'r>(&self, row: &'r R) -> Val<'r> {
+        (self.get)(row)
+    }
+}
+
+/// A result with rows: its rows and its column declarations.
+pub trait Tabular {
+    type Row;
+    fn rows(&self) -> &[Self::Row];
+    /// Every column in order, dynamic ones (a column per gear, per grade)
+    /// included.
+    fn columns(&self) -> Vec<Col<'_, Self::Row>>;
+}
+
+/// A result as a whole document: its command, what it is about, and its
+/// summary (written with unit-suffixed keys by [`Summary`]).
+pub trait Document: Tabular {
+    /// The command that made it (`traction`), the `command` of the JSON.
+    fn command(&self) -> &'static str;
+    /// The vehicle's name (or what the table is of, without a vehicle).
+    fn vehicle(&self) -> &str;
+    /// Writes the summary's keys in order.
+    fn summary(&self, s: &mut Summary);
+}
+
+/// What [`crate::cmd::emit`] writes: a command's result as CSV or JSON.
+pub trait Output {
+    fn command(&self) -> &'static str;
+    fn write_csv(&self, out: &mut dyn Write) -> io::Result<()>;
+    fn write_json(&self, out: &mut dyn Write) -> io::Result<()>;
+}
+
+/// A typed result in the display units of the run.
+pub struct Exported<'a, D> {
+    pub doc: &'a D,
+    pub units: UnitSystem,
+}
+
+impl<'a, D: Document> Exported<'a, D> {
+    pub fn new(doc: &'a D, units: UnitSystem) -> Exported<'a, D> {
+        Exported { doc, units }
+    }
+}
+
+impl<D: Document> Output for Exported<'_, D> {
+    fn command(&self) -> &'static str {
+        self.doc.command()
+    }
+    fn write_csv(&self, out: &mut dyn Write) -> io::Result<()> {
+        write_csv(self.doc, self.units, out)
+    }
+    fn write_json(&self, out: &mut dyn Write) -> io::Result<()> {
+        write_json(self.doc, self.units, out)
+    }
+}
+
+/// Appends `x` with `decimals` decimals to `buf`; `-0.000` is written
+/// `0.000` so that tiny negative noise does not change a golden file.
+pub fn push_fixed(buf: &mut String, x: f64, decimals: usize) {
+    let start = buf.len();
+    // Writing to a String cannot fail.
+    let _ = write!(buf, "{x:.decimals$}");
+    let s = &buf[start..];
+    if s.starts_with('-') && s[1..].bytes().all(|c| c == b'0' || c == b'.') {
+        buf.remove(start);
+    }
+}
+
+/// The I/O error inside a CSV error, so a broken pipe stays recognisable.
+pub(crate) fn csv_io(e: csv::Error) -> io::Error {
+    match e.into_kind() {
+        csv::ErrorKind::Io(e) => e,
+        other => io::Error::other(format!("{other:?}")),
+    }
+}
+
+/// Writes the cells of a CSV record one by one, numbers formatted into one
+/// reused buffer (no string per cell).
+pub(crate) struct CsvCells<W: Write> {
+    w: csv::Writer<W>,
+    buf: String,
+    units: UnitSystem,
+}
+
+impl<W: Write> CsvCells<W> {
+    /// A writer whose first record is the header of `columns`.
+    pub(crate) fn new<'c>(
+        out: W,
+        columns: impl IntoIterator<Item = &'c Column>,
+        units: UnitSystem,
+    ) -> io::Result<CsvCells<W>> {
+        let mut w = csv::Writer::from_writer(out);
+        w.write_record(columns.into_iter().map(|c| c.name(units)))
+            .map_err(csv_io)?;
+        Ok(CsvCells {
+            w,
+            buf: String::with_capacity(32),
+            units,
+        })
+    }
+    /// One cell of column `col`.
+    pub(crate) fn cell(&mut self, col: &Column, v: Val<'_>) -> io::Result<()> {
+        let field: &[u8] = match v {
+            // Never "NaN" or "inf" in a table: not defined is empty.
+            Val::Num(x) if x.is_finite() => {
+                self.buf.clear();
+                push_fixed(&mut self.buf, col.convert(x, self.units), col.decimals);
+                self.buf.as_bytes()
+            }
+            Val::Num(_) | Val::Empty => b"",
+            Val::Int(i) => {
+                self.buf.clear();
+                let _ = write!(self.buf, "{i}");
+                self.buf.as_bytes()
+            }
+            Val::Text(s) => s.as_bytes(),
+        };
+        self.w.write_field(field).map_err(csv_io)
+    }
+    /// Ends the record.
+    pub(crate) fn end_row(&mut self) -> io::Result<()> {
+        self.w.write_record(None::<&[u8]>).map_err(csv_io)
+    }
+    pub(crate) fn flush(&mut self) -> io::Result<()> {
+        self.w.flush()
+    }
+}
+
+/// CSV: the header row of unit-suffixed names, then the rows.
+pub fn write_csv<T: Tabular + ?Sized>(t: &T, units: UnitSystem, out: impl Write) -> io::Result<()> {
+    let cols = t.columns();
+    let mut w = CsvCells::new(out, cols.iter().map(|c| &c.spec), units)?;
+    for row in t.rows() {
+        for c in &cols {
+            w.cell(&c.spec, c.get(row))?;
+        }
+        w.end_row()?;
+    }
+    w.flush()
+}
+
+/// The JSON document: `vehicle`, `command`, `units`, `summary` and `rows`
+/// (one object per row, keyed by column name), full-precision numbers,
+/// serialised straight from the rows.
+pub fn write_json<D: Document + ?Sized>(
+    d: &D,
+    units: UnitSystem,
+    mut out: impl Write,
+) -> io::Result<()> {
+    let cols = d.columns();
+    let names: Vec<String> = cols.iter().map(|c| c.spec.name(units)).collect();
+    let mut summary = Summary::new(units);
+    d.summary(&mut summary);
+    let summary = summary.into_value();
+    let doc = JsonDocument {
+        head: JsonHead {
+            vehicle: d.vehicle(),
+            command: d.command(),
+            units,
+            summary: &summary,
+        },
+        rows: JsonRows {
+            rows: d.rows(),
+            cols: &cols,
+            names: &names,
+            units,
+        },
+    };
+    serde_json::to_writer_pretty(&mut out, &doc)?;
+    out.write_all(b"\n")?;
+    out.flush()
+}
+
+/// [`write_json`] as a value (for tests and callers that inspect it).
+pub fn to_json<D: Document + ?Sized>(d: &D, units: UnitSystem) -> serde_json::Value {
+    let mut out = Vec::new();
+    write_json(d, units, &mut out)
+        .ok()
+        .and_then(|_| serde_json::from_slice(&out).ok())
+        .unwrap_or(serde_json::Value::Null)
+}
+
+/// The document's keys before its rows.
+pub(crate) struct JsonHead<'a> {
+    pub vehicle: &'a str,
+    pub command: &'a str,
+    pub units: UnitSystem,
+    pub summary: &'a serde_json::Value,
+}
+
+struct JsonDocument<'a, R> {
+    head: JsonHead<'a>,
+    rows: JsonRows<'a, R>,
+}
+
+impl<R> Serialize for JsonDocument<'_, R> {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let mut m = s.serialize_map(Some(5))?;
+        self.head.entries(&mut m)?;
+        m.serialize_entry("rows", &self.rows)?;
+        m.end()
+    }
+}
+
+impl JsonHead<'_> {
+    pub(crate) fn entries<M: SerializeMap>(&self, m: &mut M) -> Result<(), M::Error> {
+        m.serialize_entry("vehicle", self.vehicle)?;
+        m.serialize_entry("command", self.command)?;
+        m.serialize_entry("units", self.units.name())?;
+        m.serialize_entry("summary", self.summary)
+    }
+}
+
+struct JsonRows<'a, R> {
+    rows: &'a [R],
+    cols: &'a [Col<'a, R>],
+    names: &'a [String],
+    units: UnitSystem,
+}
+
+impl<R> Serialize for JsonRows<'_, R> {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let mut seq = s.serialize_seq(Some(self.rows.len()))?;
+        for row in self.rows {
+            seq.serialize_element(&JsonRow { t: self, row })?;
+        }
+        seq.end()
+    }
+}
+
+struct JsonRow<'a, R> {
+    t: &'a JsonRows<'a, R>,
+    row: &'a R,
+}
+
+impl<R> Serialize for JsonRow<'_, R> {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let t = self.t;
+        let mut m = s.serialize_map(Some(t.cols.len()))?;
+        for (c, name) in t.cols.iter().zip(t.names) {
+            json_entry(&mut m, name, &c.spec, c.get(self.row), t.units)?;
+        }
+        m.end()
+    }
+}
+
+/// One cell of a JSON row: a number in display units (null if not
+/// finite), an integer, a text or null.
+pub(crate) fn json_entry<M: SerializeMap>(
+    m: &mut M,
+    name: &str,
+    col: &Column,
+    v: Val<'_>,
+    units: UnitSystem,
+) -> Result<(), M::Error> {
+    match v {
+        // A value that cannot be written as a JSON number is null.
+        Val::Num(x) => {
+            m.serialize_entry(name, &Some(col.convert(x, units)).filter(|v| v.is_finite()))
+        }
+        Val::Int(i) => m.serialize_entry(name, &i),
+        Val::Text(t) => m.serialize_entry(name, t),
+        Val::Empty => m.serialize_entry(name, &None::<f64>),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A hand-made result: every kind of cell, a dynamic column per entry
+    /// of `loads`.
+    struct Sample {
+        loads: Vec<&'static str>,
+        rows: Vec<Row>,
+    }
+
+    struct Row {
+        speed: f64,
+        gear: Option<usize>,
+        force: Vec<Option<f64>>,
+        share: f64,
+        who: &'static str,
+    }
+
+    impl Tabular for Sample {
+        type Row = Row;
+        fn rows(&self) -> &[Row] {
+            &self.rows
+        }
+        fn columns(&self) -> Vec<Col<'_, Row>> {
+            let mut c = vec![
+                Col::new(Column::new("speed", Quantity::Speed), |r: &Row| {
+                    r.speed.into()
+                }),
+                Col::new(Column::plain("gear", 0), |r: &Row| {
+                    r.gear.map_or(Val::Empty, |g| Val::Int(g as i64))
+                }),
+            ];
+            c.extend(self.loads.iter().enumerate().map(|(i, name)| {
+                Col::new(
+                    Column::new(format!("force_{name}"), Quantity::Force),
+                    move |r: &Row| r.force[i].into(),
+                )
+            }));
+            c.push(Col::new(Column::plain("share", 3), |r: &Row| {
+                r.share.into()
+            }));
+            c.push(Col::new(Column::plain("who", 0), |r: &Row| r.who.into()));
+            c
+        }
+    }
+
+    impl Document for Sample {
+        fn command(&self) -> &'static str {
+            "sample"
+        }
+        fn vehicle(&self) -> &str {
+            "Car, \"quoted\""
+        }
+        fn summary(&self, s: &mut Summary) {
+            s.num("top_speed", Quantity::Speed, Some(50.0))
+                .num("missing", Quantity::Force, None)
+                .value("gears", 2.into());
+        }
+    }
+
+    fn sample() -> Sample {
+        Sample {
+            loads: vec!["a", "b"],
+            rows: vec![
+                Row {
+                    speed: 10.0,
+                    gear: Some(1),
+                    force: vec![Some(4448.221_615_260_5), None],
+                    share: -0.0004,
+                    who: "engine",
+                },
+                Row {
+                    speed: 0.0,
+                    gear: None,
+                    force: vec![Some(f64::NAN), Some(-0.04)],
+                    share: 0.12345,
+                    who: "a, b",
+                },
+            ],
+        }
+    }
+
+    fn csv(units: UnitSystem) -> String {
+        let mut out = Vec::new();
+        write_csv(&sample(), units, &mut out).unwrap();
+        String::from_utf8(out).unwrap()
+    }
+
+    #[test]
+    fn csv_header_and_cells_follow_one_declaration() {
+        // 10 m/s = 36 km/h; -0.0004 at 3 decimals is 0.000, not -0.000;
+        // NaN and None are empty; the text with a comma is quoted.
+        assert_eq!(
+            csv(UnitSystem::Si),
+            "speed_kmh,gear,force_a_N,force_b_N,share,who\n\
+             36.00,1,4448.2,,0.000,engine\n\
+             0.00,,,0.0,0.123,\"a, b\"\n"
+        );
+        // US: 10 m/s = 22.369 mph; 4448.22 N = 1000 lbf; -0.04 N is
+        // -0.0090 lbf, "-0.0" at one decimal, written 0.0.
+        assert_eq!(
+            csv(UnitSystem::Us),
+            "speed_mph,gear,force_a_lbf,force_b_lbf,share,who\n\
+             22.37,1,1000.0,,0.000,engine\n\
+             0.00,,,0.0,0.123,\"a, b\"\n"
+        );
+    }
+
+    #[test]
+    fn fixed_keeps_decimals_and_drops_the_sign_of_zero() {
+        let f = |x: f64, d: usize| {
+            let mut s = String::from("x");
+            push_fixed(&mut s, x, d);
+            s
+        };
+        assert_eq!(f(1.23456, 2), "x1.23");
+        assert_eq!(f(-0.0004, 3), "x0.000");
+        assert_eq!(f(-0.0006, 3), "x-0.001");
+        assert_eq!(f(-0.4, 0), "x0");
+        assert_eq!(f(-0.0, 1), "x0.0");
+        assert_eq!(f(2.5, 0), "x2");
+        assert_eq!(f(-12.0, 1), "x-12.0");
+    }
+
+    #[test]
+    fn json_has_full_precision_nulls_and_the_summary_keys() {
+        let j = to_json(&sample(), UnitSystem::Us);
+        assert_eq!(j["vehicle"], "Car, \"quoted\"");
+        assert_eq!(j["command"], "sample");
+        assert_eq!(j["units"], "us");
+        // 50 m/s = 111.8468… mph.
+        let top = j["summary"]["top_speed_mph"].as_f64().unwrap();
+        assert!((top - 50.0 * 3600.0 / 1609.344).abs() < 1e-12);
+        assert!(j["summary"]["missing_lbf"].is_null());
+        assert_eq!(j["summary"]["gears"], 2);
+        let r0 = &j["rows"][0];
+        assert!((r0["force_a_lbf"].as_f64().unwrap() - 1000.0).abs() < 1e-12);
+        assert!(r0["force_b_lbf"].is_null());
+        assert_eq!(r0["gear"], 1);
+        assert_eq!(r0["share"], -0.0004);
+        assert_eq!(r0["who"], "engine");
+        let r1 = &j["rows"][1];
+        assert!(r1["gear"].is_null() && r1["force_a_lbf"].is_null());
+        // Keys in column order.
+        let keys: Vec<&str> = r1.as_object().unwrap().keys().map(|k| k.as_str()).collect();
+        assert_eq!(
+            keys,
+            [
+                "speed_mph",
+                "gear",
+                "force_a_lbf",
+                "force_b_lbf",
+                "share",
+                "who"
+            ]
+        );
+    }
+
+    #[test]
+    fn json_text_is_pretty_with_a_final_newline() {
+        struct One;
+        impl Tabular for One {
+            type Row = f64;
+            fn rows(&self) -> &[f64] {
+                &[1.5]
+            }
+            fn columns(&self) -> Vec<Col<'_, f64>> {
+                vec![Col::new(Column::new("t", Quantity::Time), |x: &f64| {
+                    (*x).into()
+                })]
+            }
+        }
+        impl Document for One {
+            fn command(&self) -> &'static str {
+                "one"
+            }
+            fn vehicle(&self) -> &str {
+                "v"
+            }
+            fn summary(&self, _: &mut Summary) {}
+        }
+        let mut out = Vec::new();
+        write_json(&One, UnitSystem::Si, &mut out).unwrap();
+        assert_eq!(
+            String::from_utf8(out).unwrap(),
+            "{\n  \"vehicle\": \"v\",\n  \"command\": \"one\",\n  \"units\": \"si\",\n  \
+             \"summary\": {},\n  \"rows\": [\n    {\n      \"t_s\": 1.5\n    }\n  ]\n}\n"
+        );
+    }
+}
