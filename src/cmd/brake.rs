@@ -1,4 +1,4 @@
-//! `vperf brake`: a stop on the chosen surface and grade (SPEC §3, §4.8):
+//! `vperf brake`: a stop on the chosen surface and grade (docs/model.md §9):
 //! lock-up, braking efficiency, deceleration, braking and stopping
 //! distance, and rows on a speed grid; `--curves` writes the brake-force
 //! distribution table behind the classic diagram instead.
@@ -6,41 +6,51 @@
 use super::{emit, load_vehicle, road, speed_grid, speed_unit, UsageError};
 use crate::cli::BrakeArgs;
 use crate::diagram;
-use crate::model::braking::{BrakeOptions, BrakeResult};
+use crate::model::braking::{
+    BrakeForceDiagram, BrakeForceRow, BrakeOptions, BrakeResult as Stop, BrakeRow,
+};
 use crate::model::{Road, Vehicle};
-use crate::output::report::{Cell, Column, Report, Summary, Table};
+use crate::output::report::Summary;
+use crate::output::table::{Col, Column, Document, Exported, Tabular};
 use crate::output::units::{Quantity, UnitSystem};
 use crate::units::{self, Kind};
 use anyhow::Result;
-use serde_json::Value;
 
 /// Rows of the brake-force distribution table.
 const CURVE_STEPS: usize = 50;
 
 pub fn run(args: &BrakeArgs) -> Result<()> {
     let c = &args.common;
+    let u = c.out.units;
     let loaded = load_vehicle(&c.vehicle, &c.out)?;
-    let road = road(&c.road, c.out.units)?;
-    let opts = options(args, c.out.units)?;
+    let road = road(&c.road, u)?;
+    let opts = options(args, u)?;
     let v = &loaded.vehicle;
-    let report = if args.curves {
-        curves(v, &road, &opts, c.out.units)?
-    } else {
-        let r = build(
-            v,
-            &road,
-            &opts,
-            super::step_option(&args.step, c.out.units)?,
-            c.out.units,
-        )?;
-        if r.summary["braking_distance_m"].is_null() && r.summary["braking_distance_ft"].is_null() {
-            eprintln!("vperf: note: {} cannot stop on this road: the brakes cannot hold the downhill grade", v.name);
-        }
-        r
-    };
-    let cond = super::conditions(&c.road, &road, c.out.units);
-    let plot = || diagram::brake::figure(&report, v, &road, &opts, args.curves, &cond);
-    emit(&report, &c.out, &loaded.stem, Some(&plot))
+    let cond = super::conditions(&c.road, &road, u);
+    if args.curves {
+        let result = curves(v, &road, &opts)?;
+        let plot = || diagram::brake::figure(&result.summary, v, &road, true, &cond);
+        return emit(
+            &Exported::new(&result, u),
+            &c.out,
+            &loaded.stem,
+            Some(&plot),
+        );
+    }
+    let result = build(v, &road, &opts, super::step_option(&args.step, u)?, u)?;
+    if !result.summary.can_stop() {
+        eprintln!(
+            "vperf: note: {} cannot stop on this road: the brakes cannot hold the downhill grade",
+            v.name
+        );
+    }
+    let plot = || diagram::brake::figure(&result.summary, v, &road, false, &cond);
+    emit(
+        &Exported::new(&result, u),
+        &c.out,
+        &loaded.stem,
+        Some(&plot),
+    )
 }
 
 /// The stop's options from the command line, checked.
@@ -79,127 +89,201 @@ pub fn options(args: &BrakeArgs, u: UnitSystem) -> Result<BrakeOptions> {
     })
 }
 
-fn summary(v: &Vehicle, r: Option<&BrakeResult>, opts: &BrakeOptions, u: UnitSystem) -> Summary {
-    let mut s = Summary::new(u);
-    s.num("from_speed", Quantity::Speed, Some(opts.from))
-        .num("to_speed", Quantity::Speed, Some(opts.to))
-        .num("max_decel", Quantity::Accel, r.map(|r| r.max_decel))
-        .value(
-            "locks_first",
-            r.map_or(Value::Null, |r| r.locks_first.name().into()),
-        )
-        .value(
-            "braking_efficiency",
-            r.map_or(Value::Null, |r| r.braking_efficiency.into()),
-        )
-        .num("front_load", Quantity::Force, r.map(|r| r.front_load))
-        .num("rear_load", Quantity::Force, r.map(|r| r.rear_load))
-        .value(
-            "ideal_front_share",
-            r.map_or(Value::Null, |r| r.ideal_front_share.into()),
-        )
-        .value(
-            "front_share",
-            v.brakes.front_share.map_or(Value::Null, Value::from),
-        )
-        .num(
-            "braking_distance",
-            Quantity::Distance,
-            r.map(|r| r.braking_distance),
-        )
-        .num("braking_time", Quantity::Time, r.map(|r| r.braking_time))
-        .num("reaction_time", Quantity::Time, Some(opts.reaction_time))
-        .num("build_up_time", Quantity::Time, Some(opts.build_up_time))
-        .num(
-            "stopping_distance",
-            Quantity::Distance,
-            r.map(|r| r.stopping_distance),
-        );
-    s
+/// What every brake result summarises: the stop from `--from` (SI).
+#[derive(Debug, Clone, PartialEq)]
+pub struct BrakeSummary {
+    pub vehicle: String,
+    pub opts: BrakeOptions,
+    /// The stop; `None` when the brakes cannot hold the downhill grade.
+    pub stop: Option<Stop>,
+    /// The vehicle's installed front share of the brake force, if fixed.
+    pub front_share: Option<f64>,
 }
 
-/// The stop's summary and the speed-grid rows.
+impl BrakeSummary {
+    /// The stop of `opts` on `road`.
+    pub fn new(v: &Vehicle, road: &Road, opts: &BrakeOptions) -> BrakeSummary {
+        BrakeSummary {
+            vehicle: v.name.clone(),
+            opts: *opts,
+            stop: v.brake(road, opts).ok(),
+            front_share: v.brakes.front_share,
+        }
+    }
+
+    /// The stop ends: a finite braking distance.
+    pub fn can_stop(&self) -> bool {
+        self.stop.is_some_and(|r| r.braking_distance.is_finite())
+    }
+
+    fn write(&self, s: &mut Summary) {
+        let (r, opts) = (self.stop.as_ref(), &self.opts);
+        s.num("from_speed", Quantity::Speed, Some(opts.from))
+            .num("to_speed", Quantity::Speed, Some(opts.to))
+            .num("max_decel", Quantity::Accel, r.map(|r| r.max_decel))
+            .text("locks_first", r.map(|r| r.locks_first.name()))
+            .plain("braking_efficiency", r.map(|r| r.braking_efficiency))
+            .num("front_load", Quantity::Force, r.map(|r| r.front_load))
+            .num("rear_load", Quantity::Force, r.map(|r| r.rear_load))
+            .plain("ideal_front_share", r.map(|r| r.ideal_front_share))
+            .plain("front_share", self.front_share)
+            .num(
+                "braking_distance",
+                Quantity::Distance,
+                r.map(|r| r.braking_distance),
+            )
+            .num("braking_time", Quantity::Time, r.map(|r| r.braking_time))
+            .num("reaction_time", Quantity::Time, Some(opts.reaction_time))
+            .num("build_up_time", Quantity::Time, Some(opts.build_up_time))
+            .num(
+                "stopping_distance",
+                Quantity::Distance,
+                r.map(|r| r.stopping_distance),
+            );
+    }
+}
+
+/// The result of `vperf brake`: the stop and a stop from each speed of a
+/// grid (SI).
+#[derive(Debug, Clone, PartialEq)]
+pub struct BrakeResult {
+    pub summary: BrakeSummary,
+    /// A stop from each grid speed to `--to`; empty cells where it cannot
+    /// end (a downhill too steep) or there is nothing to brake.
+    pub rows: Vec<BrakeRow>,
+}
+
+impl Tabular for BrakeResult {
+    type Row = BrakeRow;
+    fn rows(&self) -> &[BrakeRow] {
+        &self.rows
+    }
+    fn columns(&self) -> Vec<Col<'_, BrakeRow>> {
+        vec![
+            Col::new(Column::new("speed", Quantity::Speed), |r: &BrakeRow| {
+                r.speed.into()
+            }),
+            Col::new(
+                Column::new("braking_distance", Quantity::Distance),
+                |r: &BrakeRow| r.braking_distance.into(),
+            ),
+            Col::new(
+                Column::new("braking_time", Quantity::Time),
+                |r: &BrakeRow| r.braking_time.into(),
+            ),
+            Col::new(
+                Column::new("stopping_distance", Quantity::Distance),
+                |r: &BrakeRow| r.stopping_distance.into(),
+            ),
+        ]
+    }
+}
+
+impl Document for BrakeResult {
+    fn command(&self) -> &'static str {
+        "brake"
+    }
+    fn vehicle(&self) -> &str {
+        &self.summary.vehicle
+    }
+    fn summary(&self, s: &mut Summary) {
+        self.summary.write(s);
+    }
+}
+
+/// The stop's summary and the speed-grid rows (`step` in display units).
 pub fn build(
     v: &Vehicle,
     road: &Road,
     opts: &BrakeOptions,
     step: f64,
     u: UnitSystem,
-) -> Result<Report> {
-    let result = v.brake(road, opts).ok();
+) -> Result<BrakeResult> {
     let grid = speed_grid(step, opts.from, u)?;
-    let mut table = Table::new(vec![
-        Column::new("speed", Quantity::Speed),
-        Column::new("braking_distance", Quantity::Distance),
-        Column::new("braking_time", Quantity::Time),
-        Column::new("stopping_distance", Quantity::Distance),
-    ]);
-    // A stop that cannot end (a downhill too steep) leaves its cells empty.
-    let rows = v.brake_rows(road, opts, &grid).unwrap_or_default();
-    for (i, &speed) in grid.iter().enumerate() {
-        let row = rows.get(i);
-        table.push(vec![
-            Cell::Num(speed),
-            row.and_then(|r| r.braking_distance).into(),
-            row.and_then(|r| r.braking_time).into(),
-            row.and_then(|r| r.stopping_distance).into(),
-        ]);
-    }
-    let s = summary(v, result.as_ref(), opts, u);
-    Ok(Report {
-        vehicle: v.name.clone(),
-        command: "brake",
-        units: u,
-        summary: s.into_value(),
-        table,
+    let stops = v.brake_rows(road, opts, &grid).unwrap_or_default();
+    let rows = grid
+        .iter()
+        .enumerate()
+        .map(|(i, &speed)| match stops.get(i) {
+            Some(r) => BrakeRow { speed, ..*r },
+            None => BrakeRow {
+                speed,
+                braking_distance: None,
+                braking_time: None,
+                stopping_distance: None,
+            },
+        })
+        .collect();
+    Ok(BrakeResult {
+        summary: BrakeSummary::new(v, road, opts),
+        rows,
     })
 }
 
+/// The result of `vperf brake --curves`: the brake-force distribution
+/// from no braking to the road's adhesion (SI), and the stop.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BrakeCurves {
+    pub summary: BrakeSummary,
+    pub diagram: BrakeForceDiagram,
+}
+
+impl Tabular for BrakeCurves {
+    type Row = BrakeForceRow;
+    fn rows(&self) -> &[BrakeForceRow] {
+        &self.diagram.rows
+    }
+    fn columns(&self) -> Vec<Col<'_, BrakeForceRow>> {
+        type R = BrakeForceRow;
+        let force = |name: &str| Column::new(name, Quantity::Force);
+        vec![
+            Col::new(Column::plain("adhesion_used", 4), |r: &R| r.adhesion.into()),
+            Col::new(Column::new("decel", Quantity::Accel), |r: &R| {
+                r.decel.into()
+            }),
+            Col::new(force("ideal_front"), |r: &R| r.ideal_front.into()),
+            Col::new(force("ideal_rear"), |r: &R| r.ideal_rear.into()),
+            Col::new(force("installed_front"), |r: &R| r.installed_front.into()),
+            Col::new(force("installed_rear"), |r: &R| r.installed_rear.into()),
+            Col::new(force("front_lockup_front"), |r: &R| {
+                r.front_lock_front.into()
+            }),
+            Col::new(force("rear_lockup_rear"), |r: &R| r.rear_lock_rear.into()),
+        ]
+    }
+}
+
+impl Document for BrakeCurves {
+    fn command(&self) -> &'static str {
+        "brake"
+    }
+    fn vehicle(&self) -> &str {
+        &self.summary.vehicle
+    }
+    fn summary(&self, s: &mut Summary) {
+        self.summary.write(s);
+        let lock = &self.diagram.lock_up;
+        s.num(
+            "lockup_front_force",
+            Quantity::Force,
+            Some(lock.front_brake_force),
+        )
+        .num(
+            "lockup_rear_force",
+            Quantity::Force,
+            Some(lock.rear_brake_force),
+        )
+        .num("lockup_decel", Quantity::Accel, Some(lock.decel));
+    }
+}
+
 /// The brake-force distribution table: adhesion used from 0 to μ.
-pub fn curves(v: &Vehicle, road: &Road, opts: &BrakeOptions, u: UnitSystem) -> Result<Report> {
-    let d = v
+pub fn curves(v: &Vehicle, road: &Road, opts: &BrakeOptions) -> Result<BrakeCurves> {
+    let diagram = v
         .brake_force_diagram(road, opts.from, road.mu, CURVE_STEPS)
         .map_err(|e| UsageError(e.to_string()))?;
-    let mut table = Table::new(vec![
-        Column::plain("adhesion_used", 4),
-        Column::new("decel", Quantity::Accel),
-        Column::new("ideal_front", Quantity::Force),
-        Column::new("ideal_rear", Quantity::Force),
-        Column::new("installed_front", Quantity::Force),
-        Column::new("installed_rear", Quantity::Force),
-        Column::new("front_lockup_front", Quantity::Force),
-        Column::new("rear_lockup_rear", Quantity::Force),
-    ]);
-    for r in &d.rows {
-        table.push(vec![
-            Cell::Num(r.adhesion),
-            Cell::Num(r.decel),
-            Cell::Num(r.ideal_front),
-            Cell::Num(r.ideal_rear),
-            r.installed_front.into(),
-            r.installed_rear.into(),
-            r.front_lock_front.into(),
-            Cell::Num(r.rear_lock_rear),
-        ]);
-    }
-    let result = v.brake(road, opts).ok();
-    let mut s = summary(v, result.as_ref(), opts, u);
-    s.num(
-        "lockup_front_force",
-        Quantity::Force,
-        Some(d.lock_up.front_brake_force),
-    )
-    .num(
-        "lockup_rear_force",
-        Quantity::Force,
-        Some(d.lock_up.rear_brake_force),
-    )
-    .num("lockup_decel", Quantity::Accel, Some(d.lock_up.decel));
-    Ok(Report {
-        vehicle: v.name.clone(),
-        command: "brake",
-        units: u,
-        summary: s.into_value(),
-        table,
+    Ok(BrakeCurves {
+        summary: BrakeSummary::new(v, road, opts),
+        diagram,
     })
 }

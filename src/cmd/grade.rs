@@ -1,14 +1,15 @@
 //! `vperf grade`: gradeability per gear on a speed grid, the best grade and
-//! the start-ability from rest (SPEC §3, §4.7).
+//! the start-ability from rest (docs/model.md §7).
 
 use super::{emit, load_vehicle, road, speed_grid};
 use crate::cli::GradeArgs;
 use crate::diagram;
+use crate::model::performance::{GearMaxGrade, Gradeability};
 use crate::model::{Road, Vehicle};
-use crate::output::report::{Cell, Column, Report, Summary, Table};
+use crate::output::report::Summary;
+use crate::output::table::{Col, Column, Document, Exported, Tabular};
 use crate::output::units::{Quantity, UnitSystem};
 use anyhow::Result;
-use serde_json::Value;
 
 pub fn run(args: &GradeArgs) -> Result<()> {
     let c = &args.common;
@@ -19,81 +20,135 @@ pub fn run(args: &GradeArgs) -> Result<()> {
     }
     let loaded = load_vehicle(&c.vehicle, &c.out)?;
     let road = road(&c.road, c.out.units)?;
-    let report = build(
+    let result = build(
         &loaded.vehicle,
         &road,
         super::step_option(&args.step, c.out.units)?,
         c.out.units,
     )?;
     let cond = super::conditions(&c.road, &road, c.out.units);
-    let plot = || diagram::grade::figure(&report, &cond);
-    emit(&report, &c.out, &loaded.stem, Some(&plot))
+    let plot = || diagram::grade::figure(&result, &cond);
+    emit(
+        &Exported::new(&result, c.out.units),
+        &c.out,
+        &loaded.stem,
+        Some(&plot),
+    )
 }
 
-pub fn build(v: &Vehicle, road: &Road, step: f64, units: UnitSystem) -> Result<Report> {
+/// The result of the grade command (SI; grades are fractions `G`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct GradeResult {
+    pub vehicle: String,
+    pub gears: usize,
+    pub rows: Vec<GradeRow>,
+    /// The steepest grade of each gear that can hold one, in gear order.
+    pub per_gear: Vec<GearMaxGrade>,
+    /// The steepest of them (the lowest gear among equals).
+    pub best: Option<GearMaxGrade>,
+    /// The steepest grade the vehicle can start on from rest.
+    pub start: Option<Gradeability>,
+}
+
+/// One speed of the grade table.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GradeRow {
+    pub speed: f64,
+    /// The steepest grade held at this speed per gear; `None` outside the
+    /// gear's speed range or where it cannot hold the level road.
+    pub gears: Vec<Option<f64>>,
+    /// The best of them.
+    pub max_grade: Option<f64>,
+}
+
+impl Tabular for GradeResult {
+    type Row = GradeRow;
+    fn rows(&self) -> &[GradeRow] {
+        &self.rows
+    }
+    fn columns(&self) -> Vec<Col<'_, GradeRow>> {
+        let mut c = vec![Col::new(
+            Column::new("speed", Quantity::Speed),
+            |r: &GradeRow| r.speed.into(),
+        )];
+        c.extend((0..self.gears).map(|g| {
+            Col::new(
+                Column::new(format!("gear{}", g + 1), Quantity::Grade),
+                move |r: &GradeRow| r.gears[g].into(),
+            )
+        }));
+        c.push(Col::new(
+            Column::new("max_grade", Quantity::Grade),
+            |r: &GradeRow| r.max_grade.into(),
+        ));
+        c
+    }
+}
+
+impl Document for GradeResult {
+    fn command(&self) -> &'static str {
+        "grade"
+    }
+    fn vehicle(&self) -> &str {
+        &self.vehicle
+    }
+    fn summary(&self, s: &mut Summary) {
+        let (best, start) = (self.best, self.start);
+        s.num("max_grade", Quantity::Grade, best.map(|b| b.grade))
+            .gear("gear", best.map(|b| b.gear))
+            .num("speed", Quantity::Speed, best.map(|b| b.speed))
+            .text("limited_by", best.map(|b| b.limited_by.name()))
+            .num("start_grade", Quantity::Grade, start.map(|x| x.grade))
+            .text("start_limited_by", start.map(|x| x.limited_by.name()))
+            .list("gears", &self.per_gear, |g, o| {
+                o.gear("gear", Some(g.gear))
+                    .num("max_grade", Quantity::Grade, Some(g.grade))
+                    .num("speed", Quantity::Speed, Some(g.speed))
+                    .num("engine", Quantity::Rpm, Some(g.engine_rpm))
+                    .text("limited_by", Some(g.limited_by.name()));
+            });
+    }
+}
+
+/// Gradeability per gear on a speed grid of `step` (display units), the
+/// steepest grade of each gear and the start from rest.
+pub fn build(v: &Vehicle, road: &Road, step: f64, units: UnitSystem) -> Result<GradeResult> {
     let gears = v.transmission.gears();
     let grid = speed_grid(step, v.gear_speed_range(gears - 1).1, units)?;
-    let mut columns = vec![Column::new("speed", Quantity::Speed)];
-    columns.extend((1..=gears).map(|g| Column::new(format!("gear{g}"), Quantity::Grade)));
-    columns.push(Column::new("max_grade", Quantity::Grade));
-    let mut table = Table::new(columns);
-    for &speed in &grid {
-        let mut row = Vec::with_capacity(gears + 2);
-        row.push(Cell::Num(speed));
-        let mut best: Option<f64> = None;
-        for g in 0..gears {
-            let grade = v.gradeability(g, speed, road).map(|x| x.grade);
-            if let Some(x) = grade {
-                best = Some(best.map_or(x, |b| b.max(x)));
-            }
-            row.push(grade.into());
-        }
-        row.push(best.into());
-        table.push(row);
-    }
-
-    let per_gear: Vec<_> = (0..gears)
-        .filter_map(|g| v.max_gradeability_in_gear(g, road))
-        .collect();
-    let best = per_gear.iter().copied().fold(
-        None,
-        |b: Option<crate::model::performance::GearMaxGrade>, g| match b {
-            Some(b) if b.grade >= g.grade => Some(b),
-            _ => Some(g),
-        },
-    );
-    let start = v.start_gradeability(road);
-    let mut s = Summary::new(units);
-    s.num("max_grade", Quantity::Grade, best.map(|b| b.grade))
-        .value("gear", best.map_or(Value::Null, |b| (b.gear + 1).into()))
-        .num("speed", Quantity::Speed, best.map(|b| b.speed))
-        .value(
-            "limited_by",
-            best.map_or(Value::Null, |b| b.limited_by.name().into()),
-        )
-        .num("start_grade", Quantity::Grade, start.map(|x| x.grade))
-        .value(
-            "start_limited_by",
-            start.map_or(Value::Null, |x| x.limited_by.name().into()),
-        );
-    let list: Vec<Value> = per_gear
+    let rows = grid
         .iter()
-        .map(|g| {
-            let mut o = s.object();
-            o.value("gear", (g.gear + 1).into())
-                .num("max_grade", Quantity::Grade, Some(g.grade))
-                .num("speed", Quantity::Speed, Some(g.speed))
-                .num("engine", Quantity::Rpm, Some(g.engine_rpm))
-                .value("limited_by", g.limited_by.name().into());
-            o.into_value()
+        .map(|&speed| {
+            let per: Vec<Option<f64>> = (0..gears)
+                .map(|g| v.gradeability(g, speed, road).map(|x| x.grade))
+                .collect();
+            let max_grade = per
+                .iter()
+                .flatten()
+                .fold(None, |b: Option<f64>, &x| Some(b.map_or(x, |b| b.max(x))));
+            GradeRow {
+                speed,
+                gears: per,
+                max_grade,
+            }
         })
         .collect();
-    s.value("gears", Value::Array(list));
-    Ok(Report {
+
+    let per_gear: Vec<GearMaxGrade> = (0..gears)
+        .filter_map(|g| v.max_gradeability_in_gear(g, road))
+        .collect();
+    let best = per_gear
+        .iter()
+        .copied()
+        .fold(None, |b: Option<GearMaxGrade>, g| match b {
+            Some(b) if b.grade >= g.grade => Some(b),
+            _ => Some(g),
+        });
+    Ok(GradeResult {
         vehicle: v.name.clone(),
-        command: "grade",
-        units,
-        summary: s.into_value(),
-        table,
+        gears,
+        rows,
+        per_gear,
+        best,
+        start: v.start_gradeability(road),
     })
 }

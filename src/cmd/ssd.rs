@@ -1,5 +1,5 @@
 //! `vperf ssd [VEHICLE]`: AASHTO stopping sight distance per design speed
-//! (SPEC §3): Green Book Table 3-1 on the level, eq. 3-3 on each of
+//! (docs/model.md §10): Green Book Table 3-1 on the level, eq. 3-3 on each of
 //! `--grades`, and with a vehicle its own braking on the chosen surface.
 
 use super::{emit, grade_label, grade_list, load_vehicle, road, UsageError};
@@ -7,7 +7,8 @@ use crate::cli::SsdArgs;
 use crate::diagram;
 use crate::model::ssd::{self, SsdParams, SsdUnits};
 use crate::model::{Road, Vehicle};
-use crate::output::report::{Cell, Column, Report, Summary, Table};
+use crate::output::report::Summary;
+use crate::output::table::{Col, Column, Document, Exported, Tabular};
 use crate::output::units::{Quantity, UnitSystem, M_PER_FT, M_PER_MI};
 use crate::units::{self, Kind};
 use anyhow::Result;
@@ -30,11 +31,11 @@ pub fn run(args: &SsdArgs) -> Result<()> {
         grade_list("--grades", &args.grades)?
     };
     let vehicle = loaded.as_ref().map(|l| &l.vehicle);
-    let report = build(vehicle, &road, &params, &speeds, &grades, u);
+    let result = build(vehicle, &road, &params, &speeds, &grades);
     let stem = loaded.as_ref().map_or("aashto", |l| l.stem.as_str());
     let cond = vehicle.map(|_| super::conditions(&args.road, &road, u));
-    let plot = || diagram::ssd::figure(&report, &params, &grades, cond.as_ref());
-    emit(&report, &args.out, stem, Some(&plot))
+    let plot = || diagram::ssd::figure(&result, u, cond.as_ref());
+    emit(&Exported::new(&result, u), &args.out, stem, Some(&plot))
 }
 
 /// AASHTO's parameters in the units of the table.
@@ -105,83 +106,141 @@ pub fn speed_list(s: &str) -> Result<Vec<f64>> {
     Ok(speeds)
 }
 
+/// The result of the ssd command. AASHTO's own arithmetic is in the units
+/// of its parameters (km/h and m, or mph and ft), so the design speeds and
+/// the AASHTO distances are in those display units; the vehicle's own stop
+/// is SI (m).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SsdResult {
+    /// The vehicle's name, `None` for AASHTO's design values alone.
+    pub vehicle: Option<String>,
+    pub params: SsdParams,
+    /// The `--grades` of the `ssd_<g>pct` columns, fractions `G`, in order.
+    pub grades: Vec<f64>,
+    pub rows: Vec<SsdRow>,
+}
+
+/// One design speed of the ssd table.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SsdRow {
+    /// Design speed, km/h or mph.
+    pub speed: f64,
+    /// Green Book eq. 3-2 on the level; `None` when it has no value.
+    pub level: Option<ssd::SsdRow>,
+    /// Eq. 3-3 on each of [`SsdResult::grades`].
+    pub on_grade: Vec<Option<f64>>,
+    /// The vehicle's own stop (SI); `None` without a vehicle or where it
+    /// cannot stop.
+    pub vehicle: Option<VehicleStop>,
+}
+
+/// A vehicle's own stop from a design speed, m.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct VehicleStop {
+    /// The distance under braking (the stop less the reaction distance).
+    pub braking: f64,
+    /// The whole stop, reaction included.
+    pub ssd: f64,
+}
+
+impl Tabular for SsdResult {
+    type Row = SsdRow;
+    fn rows(&self) -> &[SsdRow] {
+        &self.rows
+    }
+    fn columns(&self) -> Vec<Col<'_, SsdRow>> {
+        let d = |name: &str, decimals| Column::display(name, Quantity::Distance, decimals);
+        let level = |get: fn(&ssd::SsdRow) -> f64| move |r: &SsdRow| r.level.map(|l| get(&l));
+        let mut c = vec![
+            Col::new(
+                Column::display("speed", Quantity::Speed, 1),
+                |r: &SsdRow| r.speed.into(),
+            ),
+            Col::num(d("reaction_distance", 1), level(|l| l.reaction_distance)),
+            Col::num(d("braking_distance", 1), level(|l| l.braking_distance)),
+            Col::num(d("ssd", 1), level(|l| l.ssd)),
+            Col::num(d("design_ssd", 0), level(|l| l.design_ssd)),
+        ];
+        c.extend(self.grades.iter().enumerate().map(|(i, &g)| {
+            Col::new(
+                d(&format!("ssd_{}pct", grade_label(g)), 1),
+                move |r: &SsdRow| r.on_grade[i].into(),
+            )
+        }));
+        if self.vehicle.is_some() {
+            c.push(Col::new(
+                Column::new("vehicle_braking", Quantity::Distance),
+                |r: &SsdRow| r.vehicle.map(|s| s.braking).into(),
+            ));
+            c.push(Col::new(
+                Column::new("vehicle_ssd", Quantity::Distance),
+                |r: &SsdRow| r.vehicle.map(|s| s.ssd).into(),
+            ));
+        }
+        c
+    }
+}
+
+impl Document for SsdResult {
+    fn command(&self) -> &'static str {
+        "ssd"
+    }
+    fn vehicle(&self) -> &str {
+        self.vehicle.as_deref().unwrap_or("AASHTO design")
+    }
+    fn summary(&self, s: &mut Summary) {
+        let p = &self.params;
+        s.text("method", Some("AASHTO Green Book eq. 3-2 / 3-3"))
+            .num("reaction_time", Quantity::Time, Some(p.reaction_time))
+            .display("decel", Quantity::Accel, p.decel)
+            .value(
+                "grades_pct",
+                self.grades
+                    .iter()
+                    .map(|g| g * 100.0)
+                    .collect::<Vec<_>>()
+                    .into(),
+            );
+    }
+}
+
+/// AASHTO's stopping sight distance at each design speed (display units)
+/// on the level and on each of `grades`, and with a vehicle its own stop on
+/// `road`.
 pub fn build(
     vehicle: Option<&Vehicle>,
     road: &Road,
     p: &SsdParams,
     speeds: &[f64],
     grades: &[f64],
-    u: UnitSystem,
-) -> Report {
+) -> SsdResult {
     let to_mps = match p.units {
         SsdUnits::Metric => 1.0 / 3.6,
         SsdUnits::Us => M_PER_MI / 3600.0,
     };
-    let mut columns = vec![
-        Column::display("speed", Quantity::Speed, 1),
-        Column::display("reaction_distance", Quantity::Distance, 1),
-        Column::display("braking_distance", Quantity::Distance, 1),
-        Column::display("ssd", Quantity::Distance, 1),
-        Column::display("design_ssd", Quantity::Distance, 0),
-    ];
-    columns.extend(
-        grades
-            .iter()
-            .map(|&g| Column::display(format!("ssd_{}pct", grade_label(g)), Quantity::Distance, 1)),
-    );
-    if vehicle.is_some() {
-        columns.push(Column::new("vehicle_braking", Quantity::Distance));
-        columns.push(Column::new("vehicle_ssd", Quantity::Distance));
-    }
-    let mut table = Table::new(columns);
-    for &speed in speeds {
-        let mut row: Vec<Cell> = match ssd::ssd_level(speed, p) {
-            Some(r) => vec![
-                Cell::Num(speed),
-                Cell::Num(r.reaction_distance),
-                Cell::Num(r.braking_distance),
-                Cell::Num(r.ssd),
-                Cell::Num(r.design_ssd),
-            ],
-            None => vec![
-                Cell::Num(speed),
-                Cell::Empty,
-                Cell::Empty,
-                Cell::Empty,
-                Cell::Empty,
-            ],
-        };
-        row.extend(
-            grades
+    let rows = speeds
+        .iter()
+        .map(|&speed| SsdRow {
+            speed,
+            level: ssd::ssd_level(speed, p),
+            on_grade: grades
                 .iter()
-                .map(|&g| Cell::from(ssd::ssd_on_grade(speed, g, p))),
-        );
-        if let Some(v) = vehicle {
-            let v_mps = speed * to_mps;
-            match ssd::vehicle_ssd(v, road, v_mps, p.reaction_time) {
-                Ok(total) => {
-                    row.push(Cell::Num(total - v_mps * p.reaction_time));
-                    row.push(Cell::Num(total));
-                }
-                Err(_) => row.extend([Cell::Empty, Cell::Empty]),
-            }
-        }
-        table.push(row);
-    }
-    let mut s = Summary::new(u);
-    s.value("method", "AASHTO Green Book eq. 3-2 / 3-3".into())
-        .num("reaction_time", Quantity::Time, Some(p.reaction_time))
-        .value(&Quantity::Accel.name("decel", u), p.decel.into())
-        .value(
-            "grades_pct",
-            grades.iter().map(|g| g * 100.0).collect::<Vec<_>>().into(),
-        );
-    let name = vehicle.map_or_else(|| "AASHTO design".to_string(), |v| v.name.clone());
-    Report {
-        vehicle: name,
-        command: "ssd",
-        units: u,
-        summary: s.into_value(),
-        table,
+                .map(|&g| ssd::ssd_on_grade(speed, g, p))
+                .collect(),
+            vehicle: vehicle.and_then(|v| {
+                let v_mps = speed * to_mps;
+                let total = ssd::vehicle_ssd(v, road, v_mps, p.reaction_time).ok()?;
+                Some(VehicleStop {
+                    braking: total - v_mps * p.reaction_time,
+                    ssd: total,
+                })
+            }),
+        })
+        .collect();
+    SsdResult {
+        vehicle: vehicle.map(|v| v.name.clone()),
+        params: *p,
+        grades: grades.to_vec(),
+        rows,
     }
 }

@@ -1,74 +1,110 @@
-//! `vperf topspeed`: top speed per gear and of the vehicle (SPEC §3, §4.7).
+//! `vperf topspeed`: top speed per gear and of the vehicle (docs/model.md §6).
 
 use super::{emit, load_vehicle, road};
 use crate::cli::TopspeedArgs;
 use crate::diagram;
+use crate::model::performance::GearTopSpeed;
 use crate::model::{Road, Vehicle};
-use crate::output::report::{Cell, Column, Report, Summary, Table};
-use crate::output::units::{Quantity, UnitSystem};
+use crate::output::report::Summary;
+use crate::output::table::{Col, Column, Document, Exported, Tabular, Val};
+use crate::output::units::Quantity;
 use anyhow::Result;
-use serde_json::Value;
 
 pub fn run(args: &TopspeedArgs) -> Result<()> {
     let c = &args.common;
     let loaded = load_vehicle(&c.vehicle, &c.out)?;
     let road = road(&c.road, c.out.units)?;
-    let report = build(&loaded.vehicle, &road, c.out.units);
-    if report.summary["gear"].is_null() {
+    let result = build(&loaded.vehicle, &road);
+    if result.top.is_none() {
         eprintln!(
             "vperf: note: {} cannot hold any speed on this road in any gear",
             loaded.vehicle.name
         );
     }
     let cond = super::conditions(&c.road, &road, c.out.units);
-    let plot = || diagram::topspeed::figure(&report, &loaded.vehicle, &road, &cond);
-    emit(&report, &c.out, &loaded.stem, Some(&plot))
+    let plot = || diagram::topspeed::figure(&result, &loaded.vehicle, &road, &cond);
+    emit(
+        &Exported::new(&result, c.out.units),
+        &c.out,
+        &loaded.stem,
+        Some(&plot),
+    )
 }
 
-pub fn build(v: &Vehicle, road: &Road, units: UnitSystem) -> Report {
-    let mut table = Table::new(vec![
-        Column::plain("gear", 0),
-        Column::new("top_speed", Quantity::Speed),
-        Column::new("engine", Quantity::Rpm),
-        Column::plain("limited_by", 0),
-    ]);
-    for (g, top) in v.top_speeds(road).into_iter().enumerate() {
-        table.push(match top {
-            Some(t) => {
-                vec![
-                    Cell::Int(g as i64 + 1),
-                    Cell::Num(t.speed),
-                    Cell::Num(t.engine_rpm),
-                    t.limited_by.name().into(),
-                ]
-            }
-            None => vec![
-                Cell::Int(g as i64 + 1),
-                Cell::Empty,
-                Cell::Empty,
-                Cell::Empty,
-            ],
-        });
+/// The result of the topspeed command (SI).
+#[derive(Debug, Clone, PartialEq)]
+pub struct TopspeedResult {
+    pub vehicle: String,
+    /// One row per gear, in order.
+    pub gears: Vec<TopspeedRow>,
+    /// The vehicle's top speed (the fastest gear).
+    pub top: Option<GearTopSpeed>,
+    /// The power the resistance takes at [`TopspeedResult::top`], W.
+    pub power_required: Option<f64>,
+}
+
+/// One row of the topspeed table: a gear (index from 0) and its top speed
+/// on the road, `None` where it cannot hold any speed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TopspeedRow {
+    pub gear: usize,
+    pub top: Option<GearTopSpeed>,
+}
+
+impl Tabular for TopspeedResult {
+    type Row = TopspeedRow;
+    fn rows(&self) -> &[TopspeedRow] {
+        &self.gears
     }
+    fn columns(&self) -> Vec<Col<'_, TopspeedRow>> {
+        vec![
+            Col::new(Column::plain("gear", 0), |r: &TopspeedRow| {
+                Val::Int(r.gear as i64 + 1)
+            }),
+            Col::new(
+                Column::new("top_speed", Quantity::Speed),
+                |r: &TopspeedRow| r.top.map(|t| t.speed).into(),
+            ),
+            Col::new(Column::new("engine", Quantity::Rpm), |r: &TopspeedRow| {
+                r.top.map(|t| t.engine_rpm).into()
+            }),
+            Col::new(Column::plain("limited_by", 0), |r: &TopspeedRow| {
+                r.top.map_or(Val::Empty, |t| t.limited_by.name().into())
+            }),
+        ]
+    }
+}
+
+impl Document for TopspeedResult {
+    fn command(&self) -> &'static str {
+        "topspeed"
+    }
+    fn vehicle(&self) -> &str {
+        &self.vehicle
+    }
+    fn summary(&self, s: &mut Summary) {
+        let top = self.top;
+        s.num("top_speed", Quantity::Speed, top.map(|t| t.speed))
+            .gear("gear", top.map(|t| t.gear))
+            .num("engine", Quantity::Rpm, top.map(|t| t.engine_rpm))
+            .text("limited_by", top.map(|t| t.limited_by.name()))
+            .num("power_required", Quantity::Power, self.power_required);
+    }
+}
+
+/// The top speed of each gear and of the vehicle on `road`.
+pub fn build(v: &Vehicle, road: &Road) -> TopspeedResult {
+    let gears = v
+        .top_speeds(road)
+        .into_iter()
+        .enumerate()
+        .map(|(gear, top)| TopspeedRow { gear, top })
+        .collect();
     let top = v.top_speed(road);
-    let mut s = Summary::new(units);
-    s.num("top_speed", Quantity::Speed, top.map(|t| t.speed))
-        .value("gear", top.map_or(Value::Null, |t| (t.gear + 1).into()))
-        .num("engine", Quantity::Rpm, top.map(|t| t.engine_rpm))
-        .value(
-            "limited_by",
-            top.map_or(Value::Null, |t| t.limited_by.name().into()),
-        )
-        .num(
-            "power_required",
-            Quantity::Power,
-            top.map(|t| v.resistance(t.speed, road).total() * t.speed),
-        );
-    Report {
+    TopspeedResult {
         vehicle: v.name.clone(),
-        command: "topspeed",
-        units,
-        summary: s.into_value(),
-        table,
+        gears,
+        top,
+        power_required: top.map(|t| v.resistance(t.speed, road).total() * t.speed),
     }
 }

@@ -1,4 +1,4 @@
-//! `vperf tyre`: the longitudinal Magic Formula `μ(κ)` (SPEC §4.9).
+//! `vperf tyre`: the longitudinal Magic Formula `μ(κ)` (docs/model.md §12).
 //!
 //! Curve mode: rows `slip` from 0 to 1 by `--step` and one `mu_<name>`
 //! column per curve: the built-in surfaces (all, or the one `--surface`
@@ -15,12 +15,13 @@ use super::{emit, load_with, UsageError};
 use crate::cli::TyreArgs;
 use crate::diagram;
 use crate::model::surface::{self, MagicFormula, SURFACES};
-use crate::model::tyre_fit::{fit_magic_formula, fit_magic_formula_with_slope, MAX_ITERATIONS};
-use crate::output::report::{Cell, Column, Report, Summary, Table};
-use crate::output::units::UnitSystem;
+use crate::model::tyre_fit::{
+    fit_magic_formula, fit_magic_formula_with_slope, MfFit, MAX_ITERATIONS,
+};
+use crate::output::report::Summary;
+use crate::output::table::{Col, Column, Document, Exported, Tabular};
 use crate::usage;
 use anyhow::{Context, Result};
-use serde_json::{json, Value};
 use std::path::Path;
 
 /// Most rows of the curve table.
@@ -30,9 +31,9 @@ pub fn run(args: &TyreArgs) -> Result<()> {
     let u = args.out.units;
     if let Some(path) = &args.fit {
         let data = read_points(path)?;
-        let report = fit_report(&data, args.slope, u)?;
-        let peak_slip = report.summary["peak_slip"].as_f64().unwrap_or(0.0);
-        if report.summary["iterations"].as_u64() >= Some(MAX_ITERATIONS as u64) {
+        let result = fit_report(&data, args.slope)?;
+        let peak_slip = result.fit.mf.peak().0;
+        if result.fit.iterations >= MAX_ITERATIONS {
             eprintln!("vperf: note: the fit stopped at its iteration limit; the coefficients may not be a minimum");
         }
         if data.iter().all(|p| p.0 < peak_slip) {
@@ -40,8 +41,13 @@ pub fn run(args: &TyreArgs) -> Result<()> {
                 "vperf: note: every data point lies below the fitted peak slip {peak_slip:.3}: the peak and the sliding value are extrapolated"
             );
         }
-        let plot = || diagram::tyre::figure(&report);
-        return emit(&report, &args.out, "tyre-fit", Some(&plot));
+        let plot = || diagram::tyre::fit_figure(&result);
+        return emit(
+            &Exported::new(&result, u),
+            &args.out,
+            "tyre-fit",
+            Some(&plot),
+        );
     }
     let loaded = match &args.vehicle {
         Some(v) => Some(load_with(v, &args.out.set)?),
@@ -79,10 +85,10 @@ pub fn run(args: &TyreArgs) -> Result<()> {
     let name = loaded
         .as_ref()
         .map_or_else(|| "Magic Formula".to_string(), |l| l.vehicle.name.clone());
-    let report = curve_report(&name, &curves, args.step, u)?;
+    let result = curve_report(&name, &curves, args.step)?;
     let stem = loaded.as_ref().map_or("tyre", |l| l.stem.as_str());
-    let plot = || diagram::tyre::figure(&report);
-    emit(&report, &args.out, stem, Some(&plot))
+    let plot = || diagram::tyre::figure(&result);
+    emit(&Exported::new(&result, u), &args.out, stem, Some(&plot))
 }
 
 /// `B,C,D,E`: four finite numbers, B, C and D above 0.
@@ -112,99 +118,155 @@ pub fn parse_mf(text: &str) -> Result<MagicFormula> {
     })
 }
 
+/// The result of `vperf tyre`: Magic Formula curves on a slip grid.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TyreCurves {
+    /// The vehicle's name, or what the curves are of.
+    pub vehicle: String,
+    /// Each curve's name (`dry`, `custom`, `vehicle`) and coefficients.
+    pub curves: Vec<(String, MagicFormula)>,
+    pub rows: Vec<TyreRow>,
+}
+
+/// One slip of the curve table.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TyreRow {
+    pub slip: f64,
+    /// `μ(slip)` of each of [`TyreCurves::curves`].
+    pub mu: Vec<f64>,
+}
+
+impl Tabular for TyreCurves {
+    type Row = TyreRow;
+    fn rows(&self) -> &[TyreRow] {
+        &self.rows
+    }
+    fn columns(&self) -> Vec<Col<'_, TyreRow>> {
+        let mut c = vec![Col::num(Column::plain("slip", 4), |r: &TyreRow| r.slip)];
+        c.extend(self.curves.iter().enumerate().map(|(i, (name, _))| {
+            Col::num(
+                Column::plain(format!("mu_{name}"), 4),
+                move |r: &TyreRow| r.mu[i],
+            )
+        }));
+        c
+    }
+}
+
+impl Document for TyreCurves {
+    fn command(&self) -> &'static str {
+        "tyre"
+    }
+    fn vehicle(&self) -> &str {
+        &self.vehicle
+    }
+    fn summary(&self, s: &mut Summary) {
+        s.list("surfaces", &self.curves, |(name, mf), o| {
+            let (kp, mp) = mf.peak();
+            o.text("surface", Some(name))
+                .plain("B", Some(mf.b))
+                .plain("C", Some(mf.c))
+                .plain("D", Some(mf.d))
+                .plain("E", Some(mf.e))
+                .plain("peak_mu", Some(mp))
+                .plain("peak_slip", Some(kp))
+                .plain("sliding_mu", Some(mf.mu(1.0)));
+        });
+    }
+}
+
 /// The curve of each `(name, coefficients)` on the slip grid.
 pub fn curve_report(
     vehicle: &str,
     curves: &[(String, MagicFormula)],
     step: f64,
-    u: UnitSystem,
-) -> Result<Report> {
+) -> Result<TyreCurves> {
     if !(step.is_finite() && step > 0.0 && step <= 1.0 && 1.0 / step < MAX_ROWS) {
         usage!(
             "--step: expected a slip step in (0, 1] giving at most a million rows, found {step}"
         );
     }
     let n = (1.0 / step + 1e-9).floor() as usize;
-    let mut columns = vec![Column::plain("slip", 4)];
-    columns.extend(
-        curves
-            .iter()
-            .map(|(name, _)| Column::plain(format!("mu_{name}"), 4)),
-    );
-    let mut table = Table::new(columns);
-    for k in 0..=n {
-        // Multiply rather than accumulate so grid values are exact multiples.
-        let kappa = step * k as f64;
-        let mut row = vec![Cell::Num(kappa)];
-        row.extend(curves.iter().map(|(_, mf)| Cell::from(mf.mu(kappa))));
-        table.push(row);
-    }
-    let list: Vec<Value> = curves
-        .iter()
-        .map(|(name, mf)| {
-            let (kp, mp) = mf.peak();
-            json!({
-                "surface": name,
-                "B": mf.b,
-                "C": mf.c,
-                "D": mf.d,
-                "E": mf.e,
-                "peak_mu": mp,
-                "peak_slip": kp,
-                "sliding_mu": mf.mu(1.0),
-            })
+    let rows = (0..=n)
+        .map(|k| {
+            // Multiply rather than accumulate so grid values are exact multiples.
+            let kappa = step * k as f64;
+            TyreRow {
+                slip: kappa,
+                mu: curves.iter().map(|(_, mf)| mf.mu(kappa)).collect(),
+            }
         })
         .collect();
-    let mut s = Summary::new(u);
-    s.value("surfaces", Value::Array(list));
-    Ok(Report {
+    Ok(TyreCurves {
         vehicle: vehicle.to_string(),
-        command: "tyre",
-        units: u,
-        summary: s.into_value(),
-        table,
+        curves: curves.to_vec(),
+        rows,
     })
 }
 
-/// The fit of the Magic Formula to `data` and the data beside the fit.
-pub fn fit_report(data: &[(f64, f64)], slope: Option<f64>, u: UnitSystem) -> Result<Report> {
+/// The result of `vperf tyre --fit`: the fitted Magic Formula and the data
+/// beside the fit.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TyreFit {
+    pub fit: MfFit,
+    /// `--slope` held the initial slope `BCD`.
+    pub slope_held: bool,
+    /// The data points `(slip, mu)`.
+    pub data: Vec<(f64, f64)>,
+}
+
+impl Tabular for TyreFit {
+    type Row = (f64, f64);
+    fn rows(&self) -> &[(f64, f64)] {
+        &self.data
+    }
+    fn columns(&self) -> Vec<Col<'_, (f64, f64)>> {
+        let mf = self.fit.mf;
+        vec![
+            Col::num(Column::plain("slip", 4), |p: &(f64, f64)| p.0),
+            Col::num(Column::plain("mu_data", 4), |p: &(f64, f64)| p.1),
+            Col::num(Column::plain("mu_fit", 4), move |p: &(f64, f64)| mf.mu(p.0)),
+        ]
+    }
+}
+
+impl Document for TyreFit {
+    fn command(&self) -> &'static str {
+        "tyre"
+    }
+    fn vehicle(&self) -> &str {
+        "Magic Formula fit"
+    }
+    fn summary(&self, s: &mut Summary) {
+        let (fit, mf) = (&self.fit, self.fit.mf);
+        let (kp, mp) = mf.peak();
+        s.plain("B", Some(mf.b))
+            .plain("C", Some(mf.c))
+            .plain("D", Some(mf.d))
+            .plain("E", Some(mf.e))
+            .plain("slope", Some(fit.slope()))
+            .plain("rms_residual", Some(fit.rms_residual))
+            .value("points", fit.points.into())
+            .value("iterations", fit.iterations.into())
+            .plain("peak_mu", Some(mp))
+            .plain("peak_slip", Some(kp))
+            .plain("sliding_mu", Some(mf.mu(1.0)))
+            .value("slope_held", self.slope_held.into());
+    }
+}
+
+/// The fit of the Magic Formula to `data`, the initial slope held at
+/// `slope` when given.
+pub fn fit_report(data: &[(f64, f64)], slope: Option<f64>) -> Result<TyreFit> {
     let fit = match slope {
         Some(k) => fit_magic_formula_with_slope(data, k),
         None => fit_magic_formula(data),
     }
     .map_err(|e| UsageError(format!("--fit: {e}")))?;
-    let mf = fit.mf;
-    let mut table = Table::new(vec![
-        Column::plain("slip", 4),
-        Column::plain("mu_data", 4),
-        Column::plain("mu_fit", 4),
-    ]);
-    for &(k, m) in data {
-        table.push(vec![Cell::Num(k), Cell::Num(m), Cell::from(mf.mu(k))]);
-    }
-    let (kp, mp) = mf.peak();
-    let mut s = Summary::new(u);
-    s.value("B", mf.b.into())
-        .value("C", mf.c.into())
-        .value("D", mf.d.into())
-        .value("E", mf.e.into())
-        .value("slope", fit.slope().into())
-        .value("rms_residual", fit.rms_residual.into())
-        .value("points", fit.points.into())
-        .value("iterations", fit.iterations.into())
-        .value("peak_mu", mp.into())
-        .value("peak_slip", kp.into())
-        .value("sliding_mu", mf.mu(1.0).into())
-        .value(
-            "slope_held",
-            slope.map_or(Value::Bool(false), |_| Value::Bool(true)),
-        );
-    Ok(Report {
-        vehicle: "Magic Formula fit".to_string(),
-        command: "tyre",
-        units: u,
-        summary: s.into_value(),
-        table,
+    Ok(TyreFit {
+        fit,
+        slope_held: slope.is_some(),
+        data: data.to_vec(),
     })
 }
 

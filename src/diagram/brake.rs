@@ -1,4 +1,4 @@
-//! The braking diagrams (SPEC §3 `brake`).
+//! The braking diagrams (`vperf brake`, docs/diagrams.md).
 //!
 //! Left (or alone with `--curves`): the brake-force distribution, front
 //! brake force on x and rear on y: the ideal parabola (both axles at the
@@ -16,10 +16,10 @@
 //! build-up (the trajectory does not depend on where it ends).
 
 use super::{axis, round_up, title, trimmed, unit, Conditions, REFERENCE_GREY};
+use crate::cmd::brake::BrakeSummary;
 use crate::model::braking::{BrakeOptions, LockUp};
 use crate::model::{Road, Vehicle};
 use crate::output::plot::{Chart, Colour, Figure, Line, Marker, Series, Style};
-use crate::output::report::Report;
 use crate::output::units::{Quantity, UnitSystem};
 
 /// Points of the ideal parabola.
@@ -31,41 +31,34 @@ const PROFILE_STEPS: usize = 120;
 /// The parabola is drawn to this multiple of μ, past the lock-up lines.
 const PARABOLA_REACH: f64 = 1.15;
 
-/// The figure of a `brake` report: the distribution alone for `--curves`
-/// (`curves`), side by side with the stop otherwise.
-pub fn figure(
-    report: &Report,
-    v: &Vehicle,
-    road: &Road,
-    opts: &BrakeOptions,
-    curves: bool,
-    c: &Conditions,
-) -> Figure {
-    let u = report.units;
-    let mut dist = distribution(report, v, road, opts, c);
+/// The figure of a `brake` result (its summary: the stop from `--from`):
+/// the distribution alone for `--curves` (`curves`), side by side with the
+/// stop otherwise.
+pub fn figure(r: &BrakeSummary, v: &Vehicle, road: &Road, curves: bool, c: &Conditions) -> Figure {
+    let mut dist = distribution(&r.vehicle, v, road, &r.opts, c);
     if curves {
         return Figure::single(dist);
     }
     // Side by side, half the width each: the vehicle's name once, over
     // the first panel.
-    dist.title = title("Braking", &report.vehicle);
-    match stop(v, road, opts, u) {
+    dist.title = title("Braking", &r.vehicle);
+    match stop(r, v, road, c.units) {
         Some(s) => Figure::side_by_side(vec![dist, s]),
         None => Figure::single(dist),
     }
 }
 
 fn distribution(
-    report: &Report,
+    name: &str,
     v: &Vehicle,
     road: &Road,
     opts: &BrakeOptions,
     c: &Conditions,
 ) -> Chart {
-    let u = report.units;
+    let u = c.units;
     let force = |x: f64| Quantity::Force.convert(x, u);
     let mut chart = Chart::new(
-        title("Brake-force distribution", &report.vehicle),
+        title("Brake-force distribution", name),
         axis("front brake force", Quantity::Force, u),
         axis("rear brake force", Quantity::Force, u),
     );
@@ -173,8 +166,8 @@ fn text_only() -> Style {
 
 /// Speed against distance of the stop from `opts.from`; `None` when the
 /// vehicle cannot stop on this road.
-fn stop(v: &Vehicle, road: &Road, opts: &BrakeOptions, u: UnitSystem) -> Option<Chart> {
-    let r = v.brake(road, opts).ok()?;
+fn stop(summary: &BrakeSummary, v: &Vehicle, road: &Road, u: UnitSystem) -> Option<Chart> {
+    let (r, opts) = (summary.stop?, &summary.opts);
     let speed = |x: f64| Quantity::Speed.convert(x, u);
     let dist = |x: f64| Quantity::Distance.convert(x, u);
     let su = unit(Quantity::Speed, u);
@@ -257,7 +250,7 @@ mod tests {
     fn the_lock_up_point_is_on_the_installed_line_and_a_lock_up_line() {
         let (v, road, opts, c) = setup(Some(0.75));
         let report = cmd::brake::build(&v, &road, &opts, 1.0, UnitSystem::Si).unwrap();
-        let fig = figure(&report, &v, &road, &opts, false, &c);
+        let fig = figure(&report.summary, &v, &road, false, &c);
         assert_eq!(fig.panels.len(), 2);
         let d = &fig.panels[0];
         let lock = d
@@ -286,7 +279,7 @@ mod tests {
     fn ideal_brakes_lock_both_on_the_parabola_and_the_stop_ends_at_the_summary() {
         let (v, road, opts, c) = setup(None);
         let report = cmd::brake::build(&v, &road, &opts, 1.0, UnitSystem::Si).unwrap();
-        let fig = figure(&report, &v, &road, &opts, false, &c);
+        let fig = figure(&report.summary, &v, &road, false, &c);
         let d = &fig.panels[0];
         assert!(!d.series.iter().any(|s| s.name.starts_with("installed")));
         // μ W = 0.8 · 13 734 = 10 987 N in total at the ideal point.
@@ -306,7 +299,7 @@ mod tests {
         assert_eq!(profile[0], (0.0, 100.0));
         assert!((profile[1].0 - 100.0 / 3.6).abs() < 1e-9);
         let last = profile.last().unwrap();
-        let sd = report.summary["stopping_distance_m"].as_f64().unwrap();
+        let sd = report.summary.stop.unwrap().stopping_distance;
         assert!(
             (last.0 - sd).abs() < 1e-9 && last.1 == 0.0,
             "{last:?} vs {sd}"
@@ -316,8 +309,8 @@ mod tests {
             .windows(2)
             .all(|w| w[1].0 >= w[0].0 && w[1].1 <= w[0].1));
         // --curves: the distribution alone.
-        let curves = cmd::brake::curves(&v, &road, &opts, UnitSystem::Si).unwrap();
-        assert_eq!(figure(&curves, &v, &road, &opts, true, &c).panels.len(), 1);
+        let curves = cmd::brake::curves(&v, &road, &opts).unwrap();
+        assert_eq!(figure(&curves.summary, &v, &road, true, &c).panels.len(), 1);
     }
 
     #[test]
@@ -327,7 +320,7 @@ mod tests {
         let (v, road, mut opts, c) = setup(None);
         opts.build_up_time = 0.4;
         let report = cmd::brake::build(&v, &road, &opts, 1.0, UnitSystem::Si).unwrap();
-        let fig = figure(&report, &v, &road, &opts, false, &c);
+        let fig = figure(&report.summary, &v, &road, false, &c);
         let profile = &fig.panels[1].series[0].points;
         let half = profile.iter().find(|p| (p.1 - 50.0).abs() < 1e-9).unwrap();
         let to_50 = v

@@ -1,60 +1,58 @@
-//! The gradeability diagram (SPEC §3 `grade`): the steepest grade held at
+//! The gradeability diagram (`vperf grade`, docs/diagrams.md): the steepest grade held at
 //! steady speed per gear against speed, the best gear's envelope under
 //! them, the best grade and the start-ability from rest marked.
 
-use super::{
-    axis, column, gear_columns, points, points_of, summary_number, title, trimmed, unit,
-    Conditions, ENVELOPE,
-};
+use super::{axis, curve, display, title, trimmed, unit, Conditions, ENVELOPE};
+use crate::cmd::grade::{GradeResult, GradeRow};
 use crate::output::plot::{Chart, Colour, Figure, Marker, Series, Style};
-use crate::output::report::Report;
 use crate::output::units::Quantity;
 
-/// The figure of a `grade` report.
-pub fn figure(report: &Report, c: &Conditions) -> Figure {
-    let u = report.units;
+/// The figure of a `grade` result.
+pub fn figure(r: &GradeResult, c: &Conditions) -> Figure {
+    let u = c.units;
     let mut chart = Chart::new(
-        title("Gradeability", &report.vehicle),
+        title("Gradeability", &r.vehicle),
         axis("speed", Quantity::Speed, u),
         axis("grade", Quantity::Grade, u),
     );
     // The grade is the result here; only surface and wind are conditions.
     chart.subtitle = c.describe_without_grade();
+    let speed = |row: &GradeRow| Quantity::Speed.convert(row.speed, u);
+    let grade = |x: Option<f64>| display(Quantity::Grade, x, u);
     chart.push(Series::new(
         "best gear",
-        points(report, "speed", "max_grade"),
+        curve(&r.rows, speed, |row| grade(row.max_grade)),
         Style::new(ENVELOPE).width(11),
     ));
-    if let Some(speed) = column(report, "speed") {
-        for (gear, col) in gear_columns(report) {
-            chart.push(Series::new(
-                format!("gear {gear}"),
-                points_of(report, speed, col),
-                Style::gear(gear),
-            ));
-        }
+    for g in 0..r.gears {
+        chart.push(Series::new(
+            format!("gear {}", g + 1),
+            curve(&r.rows, speed, |row| grade(row.gears[g])),
+            Style::gear(g + 1),
+        ));
     }
     let su = unit(Quantity::Speed, u);
-    let max = summary_number(report, "max_grade", Quantity::Grade);
-    let at = summary_number(report, "speed", Quantity::Speed);
-    if let (Some(grade), Some(speed)) = (max, at) {
-        let gear = report.summary["gear"]
-            .as_u64()
-            .map_or(String::new(), |g| format!(", gear {g}"));
+    if let Some(best) = r.best {
+        let (g, s) = (
+            grade(Some(best.grade)),
+            display(Quantity::Speed, Some(best.speed), u),
+        );
         chart.push(Series::new(
             format!(
-                "max grade {} % at {} {su}{gear}",
-                trimmed(grade, 1),
-                trimmed(speed, 1)
+                "max grade {} % at {} {su}, gear {}",
+                trimmed(g, 1),
+                trimmed(s, 1),
+                best.gear + 1
             ),
-            vec![(speed, grade)],
+            vec![(s, g)],
             Style::new(Colour::Rgb(0, 0, 0)).points(Marker::Circle),
         ));
     }
-    if let Some(start) = summary_number(report, "start_grade", Quantity::Grade) {
+    if let Some(start) = r.start {
+        let g = grade(Some(start.grade));
         chart.push(Series::new(
-            format!("start from rest {} %", trimmed(start, 1)),
-            vec![(0.0, start)],
+            format!("start from rest {} %", trimmed(g, 1)),
+            vec![(0.0, g)],
             Style::new(Colour::Rgb(0, 0, 0)).points(Marker::Triangle),
         ));
     }

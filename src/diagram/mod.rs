@@ -184,35 +184,6 @@ pub fn column(report: &Report, base: &str) -> Option<usize> {
     report.table.columns.iter().position(|c| c.base == base)
 }
 
-/// Columns whose base name starts with `prefix` and ends with `suffix`, in
-/// table order (`resistance_…pct` columns, `ssd_…pct` columns).
-pub fn columns_like(report: &Report, prefix: &str, suffix: &str) -> Vec<usize> {
-    report
-        .table
-        .columns
-        .iter()
-        .enumerate()
-        .filter(|(_, c)| c.base.starts_with(prefix) && c.base.ends_with(suffix))
-        .map(|(i, _)| i)
-        .collect()
-}
-
-/// The gear columns `gear1` … `gearN` in gear order, with the gear number.
-pub fn gear_columns(report: &Report) -> Vec<(usize, usize)> {
-    let mut gears: Vec<(usize, usize)> = report
-        .table
-        .columns
-        .iter()
-        .enumerate()
-        .filter_map(|(i, c)| {
-            let n = c.base.strip_prefix("gear")?.parse::<usize>().ok()?;
-            Some((n, i))
-        })
-        .collect();
-    gears.sort_unstable();
-    gears
-}
-
 /// One cell as a number in its column's display unit; NaN where it is
 /// empty or text (a gap in the curve).
 fn cell_value(report: &Report, row: &[Cell], col: usize) -> f64 {

@@ -1,4 +1,4 @@
-//! The stopping-sight-distance diagram (SPEC §3 `ssd`): AASHTO's SSD
+//! The stopping-sight-distance diagram (`vperf ssd`, docs/diagrams.md): AASHTO's SSD
 //! against design speed on the level (eq. 3-2) and on each of `--grades`
 //! (eq. 3-3), the design values of Table 3-1 as steps, and with a vehicle
 //! its own stopping distance on the chosen road.
@@ -7,24 +7,20 @@
 //! of the step at `V_k` runs from the previous design speed to `V_k`, so
 //! the staircase stays on or above the calculated curve.
 
-use super::{axis, column, columns_like, grade_text, points_of, title, trimmed, unit, Conditions};
-use crate::model::ssd::SsdParams;
+use super::{axis, curve, display, grade_text, title, trimmed, unit, Conditions};
+use crate::cmd::ssd::{SsdResult, SsdRow};
 use crate::output::plot::{Chart, Colour, Figure, Marker, Series, Style};
-use crate::output::report::Report;
-use crate::output::units::Quantity;
+use crate::output::units::{Quantity, UnitSystem};
 
-/// The figure of an `ssd` report with AASHTO parameters `p`; `grades` are
-/// the `--grades` of its `ssd_<g>pct` columns, in column order, and
-/// `vehicle` the conditions of the vehicle's own stop when there is one.
-pub fn figure(
-    report: &Report,
-    p: &SsdParams,
-    grades: &[f64],
-    vehicle: Option<&Conditions>,
-) -> Figure {
-    let u = report.units;
+/// The figure of an `ssd` result in units `u`; `vehicle` the conditions of
+/// the vehicle's own stop when there is one.
+pub fn figure(r: &SsdResult, u: UnitSystem, vehicle: Option<&Conditions>) -> Figure {
+    let p = &r.params;
     let mut chart = Chart::new(
-        title("Stopping sight distance", &report.vehicle),
+        title(
+            "Stopping sight distance",
+            r.vehicle.as_deref().unwrap_or("AASHTO design"),
+        ),
         axis("design speed", Quantity::Speed, u),
         axis("stopping sight distance", Quantity::Distance, u),
     );
@@ -39,58 +35,53 @@ pub fn figure(
         subtitle.push_str(&c.describe());
     }
     chart.subtitle = subtitle;
-    let Some(speed) = column(report, "speed") else {
-        return Figure::single(chart);
-    };
+    // AASHTO's values are in display units already.
+    let speed = |row: &SsdRow| row.speed;
+    let or_nan = |x: Option<f64>| x.unwrap_or(f64::NAN);
 
-    if let Some(design) = column(report, "design_ssd") {
-        let pts = points_of(report, speed, design);
-        // Each design value over (V_{k−1}, V_k]: a step series holds a
-        // value from its x to the next point's x, so value k is given at
-        // x = V_{k−1}.
-        let mut stairs = Vec::with_capacity(pts.len() + 1);
-        if let Some(&first) = pts.first() {
-            stairs.push(first);
-        }
-        for w in pts.windows(2) {
-            stairs.push((w[0].0, w[1].1));
-        }
-        if let Some(&last) = pts.last() {
-            stairs.push(last);
-        }
-        chart.push(Series::new(
-            "design value (rounded up)",
-            stairs,
-            Style::new(Colour::Rgb(150, 150, 150)).width(2).step(),
-        ));
-        chart.push(Series::new(
-            "",
-            pts,
-            Style::new(Colour::Rgb(150, 150, 150)).points(Marker::Square),
-        ));
+    let pts = curve(&r.rows, speed, |row| {
+        or_nan(row.level.map(|l| l.design_ssd))
+    });
+    // Each design value over (V_{k−1}, V_k]: a step series holds a value
+    // from its x to the next point's x, so value k is given at x = V_{k−1}.
+    let mut stairs = Vec::with_capacity(pts.len() + 1);
+    if let Some(&first) = pts.first() {
+        stairs.push(first);
     }
-    for (i, (g, col)) in grades
-        .iter()
-        .zip(columns_like(report, "ssd_", "pct"))
-        .enumerate()
-    {
+    for w in pts.windows(2) {
+        stairs.push((w[0].0, w[1].1));
+    }
+    if let Some(&last) = pts.last() {
+        stairs.push(last);
+    }
+    chart.push(Series::new(
+        "design value (rounded up)",
+        stairs,
+        Style::new(Colour::Rgb(150, 150, 150)).width(2).step(),
+    ));
+    chart.push(Series::new(
+        "",
+        pts,
+        Style::new(Colour::Rgb(150, 150, 150)).points(Marker::Square),
+    ));
+    for (i, g) in r.grades.iter().enumerate() {
         chart.push(Series::new(
             format!("{} grade (eq. 3-3)", grade_text(*g, true)),
-            points_of(report, speed, col),
+            curve(&r.rows, speed, |row| or_nan(row.on_grade[i])),
             Style::new(Colour::Palette(i)).width(2),
         ));
     }
-    if let Some(ssd) = column(report, "ssd") {
-        chart.push(Series::new(
-            "level road (eq. 3-2)",
-            points_of(report, speed, ssd),
-            Style::new(Colour::Rgb(0, 0, 0)).width(3),
-        ));
-    }
-    if let Some(own) = column(report, "vehicle_ssd") {
+    chart.push(Series::new(
+        "level road (eq. 3-2)",
+        curve(&r.rows, speed, |row| or_nan(row.level.map(|l| l.ssd))),
+        Style::new(Colour::Rgb(0, 0, 0)).width(3),
+    ));
+    if r.vehicle.is_some() {
         chart.push(Series::new(
             "vehicle's own stop",
-            points_of(report, speed, own),
+            curve(&r.rows, speed, |row| {
+                display(Quantity::Distance, row.vehicle.map(|s| s.ssd), u)
+            }),
             Style::reference().width(3).marker(Marker::Circle),
         ));
     }
@@ -102,6 +93,7 @@ mod tests {
     use super::*;
     use crate::cmd;
     use crate::model::fixtures::generic_car;
+    use crate::model::ssd::SsdParams;
     use crate::model::Road;
     use crate::output::units::UnitSystem;
 
@@ -112,7 +104,7 @@ mod tests {
         let grades = [-0.06, 0.03];
         let road = Road::level(0.8);
         let v = generic_car();
-        let report = cmd::ssd::build(Some(&v), &road, &p, &speeds, &grades, UnitSystem::Si);
+        let report = cmd::ssd::build(Some(&v), &road, &p, &speeds, &grades);
         let c = Conditions {
             surface: Some("wet".into()),
             mu: 0.8,
@@ -120,7 +112,7 @@ mod tests {
             wind: 0.0,
             units: UnitSystem::Si,
         };
-        let chart = &figure(&report, &p, &grades, Some(&c)).panels[0];
+        let chart = &figure(&report, UnitSystem::Si, Some(&c)).panels[0];
         let names: Vec<&str> = chart.series.iter().map(|s| s.name.as_str()).collect();
         assert!(names.contains(&"\u{2212}6 % grade (eq. 3-3)"), "{names:?}");
         assert!(names.contains(&"+3 % grade (eq. 3-3)"), "{names:?}");

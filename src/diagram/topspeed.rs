@@ -1,4 +1,4 @@
-//! The power diagram (SPEC §3 `topspeed`): power available at the road per
+//! The power diagram (`vperf topspeed`, docs/diagrams.md): power available at the road per
 //! gear, `P = F v` with `F = min(F_e, F_max)` over each gear's speed range,
 //! and the power required to overcome the resistance, `R(v) v`, on the level
 //! and on the run's grade. The top speed is where the best gear's curve
@@ -7,22 +7,22 @@
 //! The topspeed table has one row per gear, not the curves, so they are
 //! computed here from the vehicle with the core.
 
-use super::{axis, round_up, summary_number, title, trimmed, unit, Conditions, REFERENCE_GREY};
+use super::{axis, round_up, title, trimmed, unit, Conditions, REFERENCE_GREY};
+use crate::cmd::topspeed::TopspeedResult;
 use crate::model::{Road, Vehicle};
 use crate::output::plot::{Chart, Figure, Series, Style};
-use crate::output::report::Report;
 use crate::output::units::Quantity;
 
 /// Points per gear curve and per power-required curve.
 const SAMPLES: usize = 240;
 
-/// The figure of a `topspeed` report on `road`.
-pub fn figure(report: &Report, v: &Vehicle, road: &Road, c: &Conditions) -> Figure {
-    let u = report.units;
+/// The figure of a `topspeed` result on `road`.
+pub fn figure(r: &TopspeedResult, v: &Vehicle, road: &Road, c: &Conditions) -> Figure {
+    let u = c.units;
     let speed = |x: f64| Quantity::Speed.convert(x, u);
     let power = |x: f64| Quantity::Power.convert(x, u);
     let mut chart = Chart::new(
-        title("Power available and required", &report.vehicle),
+        title("Power available and required", &r.vehicle),
         axis("speed", Quantity::Speed, u),
         axis("power", Quantity::Power, u),
     );
@@ -84,12 +84,10 @@ pub fn figure(report: &Report, v: &Vehicle, road: &Road, c: &Conditions) -> Figu
     let y_max = round_up(1.6 * power(p_max));
     chart.y_range = Some((0.0, y_max));
 
-    if let Some(top) = summary_number(report, "top_speed", Quantity::Speed) {
-        let s = Quantity::Speed.to_si(top, u);
+    if let Some(t) = r.top {
+        let (top, s) = (speed(t.speed), t.speed);
         let p = power(v.resistance(s, road).total() * s);
-        let gear = report.summary["gear"]
-            .as_u64()
-            .map_or(String::new(), |g| format!(", gear {g}"));
+        let gear = format!(", gear {}", t.gear + 1);
         let text = format!("{} {}", trimmed(top, 1), unit(Quantity::Speed, u));
         super::mark_on_axis(
             &mut chart,
@@ -117,7 +115,7 @@ mod tests {
     fn gear_power_is_force_times_speed_and_the_top_speed_meets_the_requirement() {
         let v = generic_car();
         let road = Road::level(1.0).with_grade(0.02);
-        let report = cmd::topspeed::build(&v, &road, UnitSystem::Si);
+        let report = cmd::topspeed::build(&v, &road);
         let c = Conditions {
             surface: None,
             mu: 1.0,
@@ -149,7 +147,7 @@ mod tests {
             .find(|s| s.name.starts_with("top speed"))
             .unwrap();
         let (kmh, kw) = top.points[0];
-        let gear = report.summary["gear"].as_u64().unwrap() as usize - 1;
+        let gear = report.top.unwrap().gear;
         let s = kmh / 3.6;
         let (fa, _) = v.available_force(gear, s, &road).unwrap();
         assert!(

@@ -2,59 +2,28 @@
 //! `μ(κ) = F_x / F_z` against slip, one curve per surface or coefficient
 //! set, each peak marked; for a fit, the data points and the fitted curve.
 
-use super::{columns_like, points, points_of, title, trimmed};
+use super::{curve, title, trimmed};
+use crate::cmd::tyre::{TyreCurves, TyreFit};
 use crate::output::plot::{Chart, Colour, Figure, Marker, Series, Style};
-use crate::output::report::Report;
 
-/// The figure of a `tyre` report (curves or fit).
-pub fn figure(report: &Report) -> Figure {
+/// The chart both tyre figures start from.
+fn chart(name: &str) -> Chart {
     let mut chart = Chart::new(
-        title("Tyre longitudinal force", &report.vehicle),
+        title("Tyre longitudinal force", name),
         "longitudinal slip".to_string(),
         "\u{3bc} = F_x / F_z".to_string(),
     );
     chart.x_range = Some((0.0, 1.0));
-    let data = points(report, "slip", "mu_data");
-    if !data.is_empty() {
-        chart.subtitle = "least-squares fit".to_string();
-        chart.push(Series::new(
-            "data",
-            data,
-            Style::new(Colour::Rgb(0, 0, 0)).points(Marker::Cross),
-        ));
-        let s = &report.summary;
-        let name = match (
-            s["B"].as_f64(),
-            s["C"].as_f64(),
-            s["D"].as_f64(),
-            s["E"].as_f64(),
-        ) {
-            (Some(b), Some(c), Some(d), Some(e)) => format!(
-                "fit B = {}, C = {}, D = {}, E = {}",
-                trimmed(b, 3),
-                trimmed(c, 3),
-                trimmed(d, 3),
-                trimmed(e, 3)
-            ),
-            _ => "fit".to_string(),
-        };
-        chart.push(Series::new(
-            name,
-            points(report, "slip", "mu_fit"),
-            Style::gear(1),
-        ));
-        return Figure::single(chart);
-    }
-    let Some(slip) = super::column(report, "slip") else {
-        return Figure::single(chart);
-    };
+    chart
+}
+
+/// The figure of a `tyre` result: one curve per surface or coefficient
+/// set, each with its highest point on the grid marked.
+pub fn figure(r: &TyreCurves) -> Figure {
+    let mut chart = chart(&r.vehicle);
     chart.subtitle = "peak marked on each curve".to_string();
-    for (i, col) in columns_like(report, "mu_", "").into_iter().enumerate() {
-        let name = report.table.columns[col]
-            .base
-            .trim_start_matches("mu_")
-            .to_string();
-        let pts = points_of(report, slip, col);
+    for (i, (name, _)) in r.curves.iter().enumerate() {
+        let pts = curve(&r.rows, |row| row.slip, |row| row.mu[i]);
         let peak = pts.iter().copied().filter(|p| p.1.is_finite()).fold(
             None,
             |m: Option<(f64, f64)>, p| match m {
@@ -62,7 +31,7 @@ pub fn figure(report: &Report) -> Figure {
                 _ => Some(p),
             },
         );
-        chart.push(Series::new(name, pts, Style::gear(i + 1)));
+        chart.push(Series::new(name.clone(), pts, Style::gear(i + 1)));
         if let Some(p) = peak {
             chart.push(Series::new(
                 String::new(),
@@ -74,11 +43,36 @@ pub fn figure(report: &Report) -> Figure {
     Figure::single(chart)
 }
 
+/// The figure of a `tyre --fit` result: the data points and the fitted
+/// curve through them.
+pub fn fit_figure(r: &TyreFit) -> Figure {
+    let mut chart = chart("Magic Formula fit");
+    chart.subtitle = "least-squares fit".to_string();
+    chart.push(Series::new(
+        "data",
+        r.data.clone(),
+        Style::new(Colour::Rgb(0, 0, 0)).points(Marker::Cross),
+    ));
+    let mf = r.fit.mf;
+    let name = format!(
+        "fit B = {}, C = {}, D = {}, E = {}",
+        trimmed(mf.b, 3),
+        trimmed(mf.c, 3),
+        trimmed(mf.d, 3),
+        trimmed(mf.e, 3)
+    );
+    chart.push(Series::new(
+        name,
+        curve(&r.data, |p| p.0, |p| mf.mu(p.0)),
+        Style::gear(1),
+    ));
+    Figure::single(chart)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::model::surface::SURFACES;
-    use crate::output::units::UnitSystem;
 
     #[test]
     fn one_curve_per_surface_with_its_peak_at_d() {
@@ -86,8 +80,7 @@ mod tests {
             .iter()
             .map(|s| (s.name.to_string(), s.mf))
             .collect();
-        let report =
-            crate::cmd::tyre::curve_report("Magic Formula", &curves, 0.01, UnitSystem::Si).unwrap();
+        let report = crate::cmd::tyre::curve_report("Magic Formula", &curves, 0.01).unwrap();
         let fig = figure(&report);
         let chart = &fig.panels[0];
         let named: Vec<_> = chart.series.iter().filter(|s| !s.name.is_empty()).collect();

@@ -109,6 +109,10 @@ impl Summary {
     pub fn gear(&mut self, key: &str, index: Option<usize>) -> &mut Self {
         self.value(key, index.map_or(Value::Null, |g| (g + 1).into()))
     }
+    /// A plain number as it is (no unit), `null` when `None` or not finite.
+    pub fn plain(&mut self, key: &str, x: Option<f64>) -> &mut Self {
+        self.value(key, x.map_or(Value::Null, Value::from))
+    }
     /// A text, `null` when `None`.
     pub fn text(&mut self, key: &str, t: Option<&str>) -> &mut Self {
         self.value(key, t.map_or(Value::Null, Value::from))

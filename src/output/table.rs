@@ -122,6 +122,16 @@ impl<'a, R> Col<'a, R> {
             get: Box::new(get),
         }
     }
+    /// A column of numbers (or counts) that borrow nothing from the row:
+    /// `get` returns an `f64`, an `Option<f64>` or a [`Val`] without text.
+    pub fn num<F, T>(spec: Column, get: F) -> Col<'a, R>
+    where
+        F: Fn(&R) -> T + 'a,
+        T: Into<Val<'static>>,
+        R: 'a,
+    {
+        Col::new(spec, move |r: &R| get(r).into())
+    }
     /// The cell of `row`.
     pub fn get<'r>(&self, row: &'r R) -> Val<'r> {
         (self.get)(row)
