@@ -189,16 +189,95 @@ impl<D: Document> Output for Exported<'_, D> {
     }
 }
 
-/// Appends `x` with `decimals` decimals to `buf`; `-0.000` is written
+/// Appends `x` with `decimals` decimals to `buf`, exactly as `format!("{x:.decimals$}")`
+/// rounds (the exact binary value, ties to even); `-0.000` is written
 /// `0.000` so that tiny negative noise does not change a golden file.
 pub fn push_fixed(buf: &mut String, x: f64, decimals: usize) {
-    let start = buf.len();
-    // Writing to a String cannot fail.
-    let _ = write!(buf, "{x:.decimals$}");
-    let s = &buf[start..];
-    if s.starts_with('-') && s[1..].bytes().all(|c| c == b'0' || c == b'.') {
-        buf.remove(start);
+    if !push_fixed_fast(buf, x, decimals) {
+        let start = buf.len();
+        // Writing to a String cannot fail.
+        let _ = write!(buf, "{x:.decimals$}");
+        let s = &buf[start..];
+        if s.starts_with('-') && s[1..].bytes().all(|c| c == b'0' || c == b'.') {
+            buf.remove(start);
+        }
     }
+}
+
+/// Powers of ten that are exact in `f64` and in `u64`, for the decimals of
+/// [`push_fixed_fast`].
+const POW10: [u64; 10] = [
+    1,
+    10,
+    100,
+    1_000,
+    10_000,
+    100_000,
+    1_000_000,
+    10_000_000,
+    100_000_000,
+    1_000_000_000,
+];
+
+/// [`push_fixed`] for the common case, without the general float formatter:
+/// `|x| 10^decimals` below 2^52 and at most 9 decimals; `false` (nothing
+/// written) otherwise.
+///
+/// `p = fl(|x| 10^d)` has a fraction `f = p − ⌊p⌋` that is exact and a
+/// multiple of the ulp of `p`, as 0.5 is (p < 2^52). So when `f ≠ 0.5` the
+/// exact product `|x| 10^d` lies on the same side of the half as `p` does
+/// (it is within half an ulp of `p`), and only `f = 0.5` needs the rounding
+/// error of the product, which `fma` gives exactly: `|x| 10^d − p`. Zero
+/// error is a true tie, rounded to even, as the standard formatter does.
+fn push_fixed_fast(buf: &mut String, x: f64, decimals: usize) -> bool {
+    const LIMIT: f64 = (1u64 << 52) as f64;
+    let Some(&scale) = POW10.get(decimals) else {
+        return false;
+    };
+    let a = x.abs();
+    let p = a * scale as f64;
+    if !(p < LIMIT) {
+        return false;
+    }
+    let n = p.floor();
+    let f = p - n;
+    let mut m = n as u64;
+    let up = if f == 0.5 {
+        let err = a.mul_add(scale as f64, -p);
+        err > 0.0 || (err == 0.0 && m % 2 == 1)
+    } else {
+        f > 0.5
+    };
+    if up {
+        m += 1;
+    }
+    // The digits, least significant first, then reversed into `buf`;
+    // no sign when the value rounds to zero.
+    let mut digits = [0u8; 24];
+    let mut len = 0;
+    let mut rest = m;
+    for _ in 0..decimals {
+        digits[len] = b'0' + (rest % 10) as u8;
+        rest /= 10;
+        len += 1;
+    }
+    if decimals > 0 {
+        digits[len] = b'.';
+        len += 1;
+    }
+    loop {
+        digits[len] = b'0' + (rest % 10) as u8;
+        rest /= 10;
+        len += 1;
+        if rest == 0 {
+            break;
+        }
+    }
+    if m != 0 && x.is_sign_negative() {
+        buf.push('-');
+    }
+    buf.extend(digits[..len].iter().rev().map(|&b| b as char));
+    true
 }
 
 /// The I/O error inside a CSV error, so a broken pipe stays recognisable.
@@ -522,6 +601,59 @@ mod tests {
         assert_eq!(f(-0.0, 1), "x0.0");
         assert_eq!(f(2.5, 0), "x2");
         assert_eq!(f(-12.0, 1), "x-12.0");
+    }
+
+    /// The standard formatter's text with the sign of a zero dropped: what
+    /// `push_fixed` must write.
+    fn reference(x: f64, d: usize) -> String {
+        let s = format!("{x:.d$}");
+        match s.strip_prefix('-') {
+            Some(rest) if rest.bytes().all(|c| c == b'0' || c == b'.') => rest.to_string(),
+            _ => s,
+        }
+    }
+
+    #[test]
+    fn fast_fixed_agrees_with_the_standard_formatter() {
+        let check = |x: f64| {
+            for d in 0..=10 {
+                let mut s = String::new();
+                push_fixed(&mut s, x, d);
+                assert_eq!(s, reference(x, d), "{x:e} at {d} decimals");
+            }
+        };
+        // Ties (0.125 at 2 decimals is 12.5 hundredths, to even 0.12),
+        // values just beside them, and the ones whose product rounds onto a
+        // half: 2.675 is 267.4999… hundredths in binary (so 2.67), but
+        // fl(2.675 · 100) = 267.5.
+        for k in 0..2000 {
+            for j in 0..6 {
+                let t = k as f64 / (1u64 << j) as f64 / 1000.0;
+                for x in [t, -t, t.next_up(), t.next_down(), -t.next_up()] {
+                    check(x);
+                }
+            }
+        }
+        for x in [0.285, 1.005, 2.675, 1.0e-5, 4.35, 0.5, 1.5, 2.5, -0.0, 0.0] {
+            check(x);
+            check(-x);
+        }
+        // Pseudo-random values over many magnitudes (a fixed LCG), and the
+        // edges where the fast path hands over to the standard formatter.
+        let mut state: u64 = 0x2545_f491_4f6c_dd1d;
+        for _ in 0..200_000 {
+            state = state
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1);
+            let mantissa = (state >> 11) as f64 / (1u64 << 53) as f64;
+            let exp = ((state >> 3) % 40) as i32 - 20;
+            let x = (mantissa - 0.5) * 10f64.powi(exp);
+            check(x);
+        }
+        for x in [4.5e15, 4.503_599_627_370_495e15, 1e20, f64::MAX, 1e-310] {
+            check(x);
+            check(-x);
+        }
     }
 
     #[test]
