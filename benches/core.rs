@@ -32,6 +32,18 @@ fn traction_table(b: Bencher) {
     });
 }
 
+/// The traction table written as CSV (the exporter alone, to a sink).
+#[divan::bench]
+fn traction_csv(b: Bencher) {
+    let v = generic_car();
+    let road = Road::level(1.0);
+    let result =
+        vperf::cmd::traction::build(&v, &road, &[0.0, 0.05, 0.12], 1.0, UnitSystem::Si).unwrap();
+    b.bench(|| {
+        vperf::output::table::write_csv(black_box(&result), UnitSystem::Si, std::io::sink())
+    });
+}
+
 #[divan::bench]
 fn grade_table(b: Bencher) {
     let v = generic_car();

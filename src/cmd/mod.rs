@@ -27,7 +27,7 @@ use anyhow::{anyhow, Context, Result};
 use std::io::Read;
 use std::path::{Path, PathBuf};
 
-/// An invalid invocation: exit status 2 (SPEC §1).
+/// An invalid invocation: exit status 2 (every other error is 1).
 #[derive(Debug)]
 pub struct UsageError(pub String);
 

@@ -236,7 +236,8 @@ fn push_fixed_fast(buf: &mut String, x: f64, decimals: usize) -> bool {
     };
     let a = x.abs();
     let p = a * scale as f64;
-    if !(p < LIMIT) {
+    // NaN, infinities and large values go to the standard formatter.
+    if p.is_nan() || p >= LIMIT {
         return false;
     }
     let n = p.floor();
@@ -546,7 +547,7 @@ mod tests {
                 Row {
                     speed: 10.0,
                     gear: Some(1),
-                    force: vec![Some(4448.221_615_260_5), None],
+                    force: vec![Some(4_448.221_615_260_5), None],
                     share: -0.0004,
                     who: "engine",
                 },
