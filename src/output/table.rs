@@ -132,6 +132,17 @@ impl<'a, R> Col<'a, R> {
     {
         Col::new(spec, move |r: &R| get(r).into())
     }
+    /// This column for rows of type `S` that hold an `R` (`part(s)`): a
+    /// richer sample reuses the columns of the one it extends.
+    pub fn lift<S, F>(self, part: F) -> Col<'a, S>
+    where
+        F: for<'r> Fn(&'r S) -> &'r R + 'a,
+        R: 'static,
+        S: 'static,
+    {
+        let get = self.get;
+        Col::new(self.spec, move |s: &S| get(part(s)))
+    }
     /// The cell of `row`.
     pub fn get<'r>(&self, row: &'r R) -> Val<'r> {
         (self.get)(row)
@@ -687,6 +698,38 @@ mod tests {
                 "force_b_lbf",
                 "share",
                 "who"
+            ]
+        );
+    }
+
+    #[test]
+    fn lifted_columns_read_the_inner_row() {
+        struct Outer {
+            inner: Row,
+            extra: f64,
+        }
+        let s = sample();
+        let mut cols: Vec<Col<'_, Outer>> = s
+            .columns()
+            .into_iter()
+            .map(|c| c.lift(|o: &Outer| &o.inner))
+            .collect();
+        cols.push(Col::num(Column::plain("extra", 1), |o: &Outer| o.extra));
+        let o = Outer {
+            inner: sample().rows.into_iter().next().unwrap(),
+            extra: 2.25,
+        };
+        let cells: Vec<Val> = cols.iter().map(|c| c.get(&o)).collect();
+        assert_eq!(
+            cells,
+            [
+                Val::Num(10.0),
+                Val::Int(1),
+                Val::Num(4_448.221_615_260_5),
+                Val::Empty,
+                Val::Num(-0.0004),
+                Val::Text("engine"),
+                Val::Num(2.25),
             ]
         );
     }
