@@ -1,4 +1,4 @@
-//! The diagram of each command (docs/diagrams.md), as a [`Figure`] for
+//! The diagram of each command (docs/diagrams.md), as a [`Figure`](crate::output::plot::Figure) for
 //! [`crate::output::plot::render_png`].
 //!
 //! One module per command; each `figure` function is pure: it reads the

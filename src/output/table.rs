@@ -10,7 +10,26 @@
 //!
 //! Writing a result: implement [`Tabular`] (rows and columns) and
 //! [`Document`] (command, vehicle, summary) for it, then hand
-//! [`Exported::new`]`(&result, units)` to [`crate::cmd::emit`].
+//! [`Exported::new`]`(&result, units)` to [`crate::cmd::emit`]:
+//!
+//! ```text
+//! impl Tabular for TopspeedResult {
+//!     type Row = TopspeedRow;
+//!     fn rows(&self) -> &[TopspeedRow] { &self.gears }
+//!     fn columns(&self) -> Vec<Col<'_, TopspeedRow>> {
+//!         vec![
+//!             Col::new(Column::plain("gear", 0), |r: &TopspeedRow| Val::Int(r.gear as i64 + 1)),
+//!             Col::num(Column::new("top_speed", Quantity::Speed), |r: &TopspeedRow| r.top.map(|t| t.speed)),
+//!             …
+//!         ]
+//!     }
+//! }
+//! ```
+//!
+//! Columns that depend on the run (one per gear, one per grade) are made in
+//! `columns` from the result's own fields, so the header and the cells come
+//! from the same list. Rows that extend another result's rows (a tyre-slip
+//! sample over a quasi-static one) reuse its columns with [`Col::lift`].
 
 use super::report::Summary;
 use super::units::{Quantity, UnitSystem};
@@ -22,8 +41,11 @@ use std::io::{self, Write};
 /// the unit suffix and the conversion) and its CSV decimals.
 #[derive(Debug, Clone)]
 pub struct Column {
+    /// The name without its unit suffix.
     pub base: String,
+    /// What the values are: the unit suffix and the conversion from SI.
     pub quantity: Quantity,
+    /// Decimals of the CSV cells.
     pub decimals: usize,
     /// The cells are already in display units (AASHTO's own km/h–m or
     /// mph–ft arithmetic); only the name follows the quantity.
@@ -76,10 +98,13 @@ impl Column {
 /// text, or not defined. A number that is not finite is not defined.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Val<'a> {
+    /// A number in SI (converted to the column's display unit on writing).
     Num(f64),
     /// A count or index (a gear), written without decimals.
     Int(i64),
+    /// A text (a limit's name), quoted in CSV where it needs it.
     Text(&'a str),
+    /// Not defined: an empty CSV cell, `null` in JSON.
     Empty,
 }
 
@@ -107,6 +132,7 @@ type Get<'a, R> = Box<dyn for<'r> Fn(&'r R) -> Val<'r> + 'a>;
 /// A column declaration: how the column is written and how its cell is read
 /// from a row, declared together.
 pub struct Col<'a, R> {
+    /// How the column is named and written.
     pub spec: Column,
     get: Get<'a, R>,
 }
@@ -151,7 +177,9 @@ impl<'a, R> Col<'a, R> {
 
 /// A result with rows: its rows and its column declarations.
 pub trait Tabular {
+    /// One row of the table.
     type Row;
+    /// The rows, in table order.
     fn rows(&self) -> &[Self::Row];
     /// Every column in order, dynamic ones (a column per gear, per grade)
     /// included.
@@ -171,18 +199,24 @@ pub trait Document: Tabular {
 
 /// What [`crate::cmd::emit`] writes: a command's result as CSV or JSON.
 pub trait Output {
+    /// The command, which names the batch outputs (`<stem>-<command>.csv`).
     fn command(&self) -> &'static str;
+    /// The table as CSV.
     fn write_csv(&self, out: &mut dyn Write) -> io::Result<()>;
+    /// The whole document as JSON.
     fn write_json(&self, out: &mut dyn Write) -> io::Result<()>;
 }
 
 /// A typed result in the display units of the run.
 pub struct Exported<'a, D> {
+    /// The result, SI.
     pub doc: &'a D,
+    /// The display units to write it in.
     pub units: UnitSystem,
 }
 
 impl<'a, D: Document> Exported<'a, D> {
+    /// `doc` to be written in `units`.
     pub fn new(doc: &'a D, units: UnitSystem) -> Exported<'a, D> {
         Exported { doc, units }
     }
