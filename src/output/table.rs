@@ -238,19 +238,27 @@ impl<D: Document> Output for Exported<'_, D> {
 /// rounds (the exact binary value, ties to even); `-0.000` is written
 /// `0.000` so that tiny negative noise does not change a golden file.
 pub fn push_fixed(buf: &mut String, x: f64, decimals: usize) {
-    if !push_fixed_fast(buf, x, decimals) {
-        let start = buf.len();
-        // Writing to a String cannot fail.
-        let _ = write!(buf, "{x:.decimals$}");
-        let s = &buf[start..];
-        if s.starts_with('-') && s[1..].bytes().all(|c| c == b'0' || c == b'.') {
-            buf.remove(start);
-        }
+    let mut digits = [0u8; DIGITS];
+    match fixed_fast(x, decimals, &mut digits) {
+        // The digits are ASCII.
+        Some(start) => buf.push_str(std::str::from_utf8(&digits[start..]).unwrap_or_default()),
+        None => push_fixed_std(buf, x, decimals),
+    }
+}
+
+/// [`push_fixed`] by the standard formatter.
+fn push_fixed_std(buf: &mut String, x: f64, decimals: usize) {
+    let start = buf.len();
+    // Writing to a String cannot fail.
+    let _ = write!(buf, "{x:.decimals$}");
+    let s = &buf[start..];
+    if s.starts_with('-') && s[1..].bytes().all(|c| c == b'0' || c == b'.') {
+        buf.remove(start);
     }
 }
 
 /// Powers of ten that are exact in `f64` and in `u64`, for the decimals of
-/// [`push_fixed_fast`].
+/// [`fixed_fast`].
 const POW10: [u64; 10] = [
     1,
     10,
@@ -264,9 +272,14 @@ const POW10: [u64; 10] = [
     1_000_000_000,
 ];
 
+/// Room for the text of [`fixed_fast`]: a sign, 16 digits (below 2^52) or
+/// 10 (a zero and 9 decimals), and the point.
+const DIGITS: usize = 24;
+
 /// [`push_fixed`] for the common case, without the general float formatter:
-/// `|x| 10^decimals` below 2^52 and at most 9 decimals; `false` (nothing
-/// written) otherwise.
+/// `|x| 10^decimals` below 2^52 and at most 9 decimals. The text is written
+/// right-aligned into `out`, and the index of its first byte returned;
+/// `None` (nothing written) outside that case.
 ///
 /// `p = fl(|x| 10^d)` has a fraction `f = p − ⌊p⌋` that is exact and a
 /// multiple of the ulp of `p`, as 0.5 is (p < 2^52). So when `f ≠ 0.5` the
@@ -274,20 +287,19 @@ const POW10: [u64; 10] = [
 /// (it is within half an ulp of `p`), and only `f = 0.5` needs the rounding
 /// error of the product, which `fma` gives exactly: `|x| 10^d − p`. Zero
 /// error is a true tie, rounded to even, as the standard formatter does.
-fn push_fixed_fast(buf: &mut String, x: f64, decimals: usize) -> bool {
+fn fixed_fast(x: f64, decimals: usize, out: &mut [u8; DIGITS]) -> Option<usize> {
     const LIMIT: f64 = (1u64 << 52) as f64;
-    let Some(&scale) = POW10.get(decimals) else {
-        return false;
-    };
+    let scale = *POW10.get(decimals)?;
     let a = x.abs();
     let p = a * scale as f64;
     // NaN, infinities and large values go to the standard formatter.
     if p.is_nan() || p >= LIMIT {
-        return false;
+        return None;
     }
-    let n = p.floor();
-    let f = p - n;
-    let mut m = n as u64;
+    // p ≥ 0 and below 2^52: the conversion truncates, which is the floor,
+    // and both it and the fraction are exact.
+    let mut m = p as u64;
+    let f = p - m as f64;
     let up = if f == 0.5 {
         let err = a.mul_add(scale as f64, -p);
         err > 0.0 || (err == 0.0 && m % 2 == 1)
@@ -297,48 +309,49 @@ fn push_fixed_fast(buf: &mut String, x: f64, decimals: usize) -> bool {
     if up {
         m += 1;
     }
-    // The digits, least significant first, then reversed into `buf`;
-    // no sign when the value rounds to zero.
-    let mut digits = [0u8; 24];
-    let mut len = 0;
-    let mut rest = m;
+    // From the last digit back; no sign when the value rounds to zero.
+    let negative = m != 0 && x.is_sign_negative();
+    let mut i = DIGITS;
     for _ in 0..decimals {
-        digits[len] = b'0' + (rest % 10) as u8;
-        rest /= 10;
-        len += 1;
+        i -= 1;
+        out[i] = b'0' + (m % 10) as u8;
+        m /= 10;
     }
     if decimals > 0 {
-        digits[len] = b'.';
-        len += 1;
+        i -= 1;
+        out[i] = b'.';
     }
     loop {
-        digits[len] = b'0' + (rest % 10) as u8;
-        rest /= 10;
-        len += 1;
-        if rest == 0 {
+        i -= 1;
+        out[i] = b'0' + (m % 10) as u8;
+        m /= 10;
+        if m == 0 {
             break;
         }
     }
-    if m != 0 && x.is_sign_negative() {
-        buf.push('-');
+    if negative {
+        i -= 1;
+        out[i] = b'-';
     }
-    buf.extend(digits[..len].iter().rev().map(|&b| b as char));
-    true
+    Some(i)
 }
 
-/// The I/O error inside a CSV error, so a broken pipe stays recognisable.
-pub(crate) fn csv_io(e: csv::Error) -> io::Error {
-    match e.into_kind() {
-        csv::ErrorKind::Io(e) => e,
-        other => io::Error::other(format!("{other:?}")),
-    }
-}
+/// Bytes gathered before they go to the output.
+const CSV_BUFFER: usize = 1 << 16;
 
-/// Writes the cells of a CSV record one by one, numbers formatted into one
-/// reused buffer (no string per cell).
+/// Writes CSV records cell by cell into one buffer, numbers formatted in
+/// place (no string per cell). The quoting is the `csv` crate's default
+/// (`QuoteStyle::Necessary`): a field with a comma, a quote, CR or LF is
+/// quoted, its quotes doubled, and a record of nothing at all (one empty
+/// field) is written `""`; records end in `\n`.
 pub(crate) struct CsvCells<W: Write> {
-    w: csv::Writer<W>,
-    buf: String,
+    out: W,
+    buf: Vec<u8>,
+    /// Bytes of the current record so far.
+    record: usize,
+    /// Fields of the current record so far.
+    fields: usize,
+    scratch: String,
     units: UnitSystem,
 }
 
@@ -349,40 +362,99 @@ impl<W: Write> CsvCells<W> {
         columns: impl IntoIterator<Item = &'c Column>,
         units: UnitSystem,
     ) -> io::Result<CsvCells<W>> {
-        let mut w = csv::Writer::from_writer(out);
-        w.write_record(columns.into_iter().map(|c| c.name(units)))
-            .map_err(csv_io)?;
-        Ok(CsvCells {
-            w,
-            buf: String::with_capacity(32),
+        let mut w = CsvCells {
+            out,
+            buf: Vec::with_capacity(CSV_BUFFER + 1024),
+            record: 0,
+            fields: 0,
+            scratch: String::new(),
             units,
-        })
+        };
+        for c in columns {
+            let name = c.name(units);
+            w.field(name.as_bytes());
+        }
+        w.end_row()?;
+        Ok(w)
     }
+
+    /// A field as it is, quoted where it needs it.
+    fn field(&mut self, bytes: &[u8]) {
+        let start = self.buf.len();
+        if self.fields > 0 {
+            self.buf.push(b',');
+        }
+        if bytes
+            .iter()
+            .any(|&b| matches!(b, b',' | b'"' | b'\r' | b'\n'))
+        {
+            self.buf.push(b'"');
+            for &b in bytes {
+                if b == b'"' {
+                    self.buf.push(b'"');
+                }
+                self.buf.push(b);
+            }
+            self.buf.push(b'"');
+        } else {
+            self.buf.extend_from_slice(bytes);
+        }
+        self.fields += 1;
+        self.record += self.buf.len() - start;
+    }
+
     /// One cell of column `col`.
     pub(crate) fn cell(&mut self, col: &Column, v: Val<'_>) -> io::Result<()> {
-        let field: &[u8] = match v {
+        match v {
             // Never "NaN" or "inf" in a table: not defined is empty.
             Val::Num(x) if x.is_finite() => {
-                self.buf.clear();
-                push_fixed(&mut self.buf, col.convert(x, self.units), col.decimals);
-                self.buf.as_bytes()
+                let x = col.convert(x, self.units);
+                let mut digits = [0u8; DIGITS];
+                match fixed_fast(x, col.decimals, &mut digits) {
+                    // Digits, a point and a sign: never quoted.
+                    Some(i) => self.field(&digits[i..]),
+                    None => {
+                        let mut s = std::mem::take(&mut self.scratch);
+                        s.clear();
+                        push_fixed_std(&mut s, x, col.decimals);
+                        self.field(s.as_bytes());
+                        self.scratch = s;
+                    }
+                }
             }
-            Val::Num(_) | Val::Empty => b"",
+            Val::Num(_) | Val::Empty => self.field(b""),
             Val::Int(i) => {
-                self.buf.clear();
-                let _ = write!(self.buf, "{i}");
-                self.buf.as_bytes()
+                let mut s = std::mem::take(&mut self.scratch);
+                s.clear();
+                let _ = write!(s, "{i}");
+                self.field(s.as_bytes());
+                self.scratch = s;
             }
-            Val::Text(s) => s.as_bytes(),
-        };
-        self.w.write_field(field).map_err(csv_io)
+            Val::Text(s) => self.field(s.as_bytes()),
+        }
+        Ok(())
     }
+
     /// Ends the record.
     pub(crate) fn end_row(&mut self) -> io::Result<()> {
-        self.w.write_record(None::<&[u8]>).map_err(csv_io)
+        if self.record == 0 {
+            self.buf.extend_from_slice(b"\"\"");
+        }
+        self.buf.push(b'\n');
+        self.record = 0;
+        self.fields = 0;
+        if self.buf.len() >= CSV_BUFFER {
+            self.out.write_all(&self.buf)?;
+            self.buf.clear();
+        }
+        Ok(())
     }
+
+    /// Writes what is buffered and flushes the output.
     pub(crate) fn flush(&mut self) -> io::Result<()> {
-        self.w.flush()
+        self.out.write_all(&self.buf)?;
+        self.buf.clear();
+        self.out.flush()
     }
 }
 
@@ -631,6 +703,49 @@ mod tests {
              22.37,1,1000.0,,0.000,engine\n\
              0.00,,,0.0,0.123,\"a, b\"\n"
         );
+    }
+
+    #[test]
+    fn csv_quotes_like_the_csv_crate() {
+        // The same records through the csv crate and through CsvCells.
+        let texts = [
+            "plain",
+            "a,b",
+            "say \"hi\"",
+            "two\nlines",
+            "cr\r",
+            "",
+            " x ",
+        ];
+        let col = Column::plain("t", 0);
+        let mut ours = Vec::new();
+        let mut w = CsvCells::new(&mut ours, [&col, &col], UnitSystem::Si).unwrap();
+        let mut theirs = csv::Writer::from_writer(Vec::new());
+        theirs.write_record(["t", "t"]).unwrap();
+        for a in texts {
+            for b in texts {
+                w.cell(&col, Val::Text(a)).unwrap();
+                w.cell(&col, Val::Text(b)).unwrap();
+                w.end_row().unwrap();
+                theirs.write_record([a, b]).unwrap();
+            }
+        }
+        // A record of one empty field is `""`, of one text the text.
+        let mut one = Vec::new();
+        let mut w1 = CsvCells::new(&mut one, [&col], UnitSystem::Si).unwrap();
+        let mut theirs1 = csv::Writer::from_writer(Vec::new());
+        theirs1.write_record(["t"]).unwrap();
+        for a in texts {
+            w1.cell(&col, Val::Text(a)).unwrap();
+            w1.end_row().unwrap();
+            theirs1.write_record([a]).unwrap();
+        }
+        w.flush().unwrap();
+        w1.flush().unwrap();
+        drop((w, w1));
+        assert_eq!(ours, theirs.into_inner().unwrap());
+        assert_eq!(one, theirs1.into_inner().unwrap());
+        assert!(String::from_utf8(one).unwrap().contains("\n\"\"\n"));
     }
 
     #[test]
