@@ -851,6 +851,62 @@ mod tests {
         );
     }
 
+    /// The CSV header, the length of every CSV record and the keys of every
+    /// JSON row of `d` agree.
+    fn agrees<D: Document>(d: &D, units: UnitSystem) -> usize {
+        let mut out = Vec::new();
+        write_csv(d, units, &mut out).unwrap();
+        // A reader that is not flexible refuses records of another length.
+        let mut rd = csv::Reader::from_reader(out.as_slice());
+        let header: Vec<String> = rd.headers().unwrap().iter().map(String::from).collect();
+        let records = rd.records().map(|r| r.unwrap()).count();
+        assert_eq!(records, d.rows().len());
+        let j = to_json(d, units);
+        let rows = j["rows"].as_array().unwrap();
+        assert_eq!(rows.len(), records);
+        for row in rows {
+            let keys: Vec<&String> = row.as_object().unwrap().keys().collect();
+            assert_eq!(keys, header.iter().collect::<Vec<_>>());
+        }
+        header.len()
+    }
+
+    #[test]
+    fn every_command_s_header_cells_and_json_keys_agree() {
+        use crate::cmd;
+        use crate::model::braking::BrakeOptions;
+        use crate::model::fixtures::generic_car;
+        use crate::model::ssd::SsdParams;
+        use crate::model::Road;
+        let v = generic_car();
+        let road = Road::level(1.0);
+        let opts = BrakeOptions::default();
+        for u in [UnitSystem::Si, UnitSystem::Us] {
+            // speed, 5 gears, envelope, adhesion limit, available, 2 grades.
+            let t = cmd::traction::build(&v, &road, &[0.0, -0.03], 2.0, u).unwrap();
+            assert_eq!(agrees(&t, u), 1 + 5 + 3 + 2);
+            let g = cmd::grade::build(&v, &road, 2.0, u).unwrap();
+            assert_eq!(agrees(&g, u), 1 + 5 + 1);
+            assert_eq!(agrees(&cmd::topspeed::build(&v, &road), u), 4);
+            assert_eq!(
+                agrees(&cmd::brake::build(&v, &road, &opts, 5.0, u).unwrap(), u),
+                4
+            );
+            assert_eq!(agrees(&cmd::brake::curves(&v, &road, &opts).unwrap(), u), 8);
+            let p = SsdParams::metric();
+            let s = cmd::ssd::build(Some(&v), &road, &p, &[50.0, 80.0], &[0.03]);
+            assert_eq!(agrees(&s, u), 5 + 1 + 2);
+            let s = cmd::ssd::build(None, &road, &p, &[50.0], &[]);
+            assert_eq!(agrees(&s, u), 5);
+            let curves: Vec<_> = crate::model::surface::SURFACES
+                .iter()
+                .map(|s| (s.name.to_string(), s.mf))
+                .collect();
+            let c = cmd::tyre::curve_report("x", &curves, 0.1).unwrap();
+            assert_eq!(agrees(&c, u), 1 + curves.len());
+        }
+    }
+
     #[test]
     fn lifted_columns_read_the_inner_row() {
         struct Outer {
