@@ -859,7 +859,7 @@ mod tests {
         // A reader that is not flexible refuses records of another length.
         let mut rd = csv::Reader::from_reader(out.as_slice());
         let header: Vec<String> = rd.headers().unwrap().iter().map(String::from).collect();
-        let records = rd.records().map(|r| r.unwrap()).count();
+        let records = rd.records().collect::<Result<Vec<_>, _>>().unwrap().len();
         assert_eq!(records, d.rows().len());
         let j = to_json(d, units);
         let rows = j["rows"].as_array().unwrap();
