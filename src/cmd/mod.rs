@@ -19,7 +19,7 @@ use crate::diagram::Conditions;
 use crate::model::surface::Surface;
 use crate::model::{Road, Vehicle};
 use crate::output::plot::{self, Figure};
-use crate::output::report::Report;
+use crate::output::table::Output;
 use crate::output::write;
 use crate::units::{Quantity, UnitSystem};
 use crate::vehicle::{self, Override};
@@ -171,7 +171,9 @@ pub fn conditions(args: &RoadArgs, road: &Road, units_out: UnitSystem) -> Condit
     }
 }
 
-/// Writes the report as the output options ask: CSV or JSON to `-o` or
+/// Writes a command's result (a typed result as
+/// [`crate::output::table::Exported`], or accel's legacy
+/// [`crate::output::report::Report`]) as the output options ask: CSV or JSON to `-o` or
 /// standard output, the diagram to `--plot`, and in batch mode
 /// `<stem>-<command>.csv`, `.json` and `.png` into `--out-dir`.
 ///
@@ -180,7 +182,7 @@ pub fn conditions(args: &RoadArgs, road: &Road, units_out: UnitSystem) -> Condit
 /// that does not exist) leaves no file at all, and nothing on standard
 /// output either.
 pub fn emit(
-    report: &Report,
+    report: &dyn Output,
     out: &OutputArgs,
     stem: &str,
     diagram: Option<DiagramFn<'_>>,
@@ -189,7 +191,7 @@ pub fn emit(
         Some(dir) => {
             std::fs::create_dir_all(dir)
                 .with_context(|| format!("cannot create the output folder {}", dir.display()))?;
-            Some(dir.join(format!("{stem}-{}", report.command)))
+            Some(dir.join(format!("{stem}-{}", report.command())))
         }
         None => None,
     };
@@ -226,7 +228,7 @@ pub fn emit(
     let mut staged = Vec::new();
     if let Some(first) = plots.first() {
         let Some(build) = diagram else {
-            usage!("--plot: the {} command has no diagram", report.command);
+            usage!("--plot: the {} command has no diagram", report.command());
         };
         let mut fig = build();
         fig.size = out.plot_size;

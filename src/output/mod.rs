@@ -1,7 +1,9 @@
-//! Writers of results: CSV and JSON tables ([`report`]), atomic file output
-//! ([`write`]) and PNG diagrams ([`plot`]). Display units are in
+//! Writers of results: CSV and JSON of typed results ([`table`]), the
+//! summary builder and the legacy dynamic report ([`report`]), atomic file
+//! output ([`mod@write`]) and PNG diagrams ([`plot`]). Display units are in
 //! [`crate::units`].
 
 pub mod plot;
 pub mod report;
+pub mod table;
 pub mod write;

@@ -1,0 +1,973 @@
+//! Typed results as tables: each command's result declares its columns once
+//! ([`Tabular::columns`]: name, quantity, decimals and the accessor of the
+//! cell, side by side), and the CSV and JSON exporters here are generic over
+//! that declaration, so a header and its cells cannot disagree.
+//!
+//! Values inside a result are SI; conversion to the display units happens
+//! only here, when a cell or a summary value is written. CSV cells have
+//! fixed decimals per column (byte-stable files); JSON numbers have full
+//! precision. A cell that is not defined is empty in CSV and `null` in JSON.
+//!
+//! Writing a result: implement [`Tabular`] (rows and columns) and
+//! [`Document`] (command, vehicle, summary) for it, then hand
+//! [`Exported::new`]`(&result, units)` to [`crate::cmd::emit`]:
+//!
+//! ```text
+//! impl Tabular for TopspeedResult {
+//!     type Row = TopspeedRow;
+//!     fn rows(&self) -> &[TopspeedRow] { &self.gears }
+//!     fn columns(&self) -> Vec<Col<'_, TopspeedRow>> {
+//!         vec![
+//!             Col::new(Column::plain("gear", 0), |r: &TopspeedRow| Val::Int(r.gear as i64 + 1)),
+//!             Col::num(Column::new("top_speed", Quantity::Speed), |r: &TopspeedRow| r.top.map(|t| t.speed)),
+//!             …
+//!         ]
+//!     }
+//! }
+//! ```
+//!
+//! Columns that depend on the run (one per gear, one per grade) are made in
+//! `columns` from the result's own fields, so the header and the cells come
+//! from the same list. Rows that extend another result's rows (a tyre-slip
+//! sample over a quasi-static one) reuse its columns with [`Col::lift`].
+
+use super::report::Summary;
+use crate::units::{Quantity, UnitSystem};
+use serde::ser::{Serialize, SerializeMap, SerializeSeq, Serializer};
+use std::fmt::Write as _;
+use std::io::{self, Write};
+
+/// One column: its base name (`speed`, `gear1`), its quantity (which gives
+/// the unit suffix and the conversion) and its CSV decimals.
+#[derive(Debug, Clone)]
+pub struct Column {
+    /// The name without its unit suffix.
+    pub base: String,
+    /// What the values are: the unit suffix and the conversion from SI.
+    pub quantity: Quantity,
+    /// Decimals of the CSV cells.
+    pub decimals: usize,
+    /// The cells are already in display units (AASHTO's own km/h–m or
+    /// mph–ft arithmetic); only the name follows the quantity.
+    pub in_display_units: bool,
+}
+
+impl Column {
+    /// A column of SI values of `quantity`, with the quantity's decimals.
+    pub fn new(base: impl Into<String>, quantity: Quantity) -> Column {
+        Column {
+            base: base.into(),
+            quantity,
+            decimals: quantity.decimals(),
+            in_display_units: false,
+        }
+    }
+    /// A column whose cells are already in display units, with `decimals`.
+    pub fn display(base: impl Into<String>, quantity: Quantity, decimals: usize) -> Column {
+        Column {
+            base: base.into(),
+            quantity,
+            decimals,
+            in_display_units: true,
+        }
+    }
+    /// A column of plain numbers written with `decimals` decimals.
+    pub fn plain(base: impl Into<String>, decimals: usize) -> Column {
+        Column {
+            base: base.into(),
+            quantity: Quantity::Plain,
+            decimals,
+            in_display_units: false,
+        }
+    }
+    /// The SI value `x` in this column's display unit.
+    pub fn convert(&self, x: f64, units: UnitSystem) -> f64 {
+        if self.in_display_units {
+            x
+        } else {
+            self.quantity.convert(x, units)
+        }
+    }
+    /// The header: `base_<unit>` (`speed_kmh`), or `base` for plain numbers.
+    pub fn name(&self, units: UnitSystem) -> String {
+        self.quantity.name(&self.base, units)
+    }
+}
+
+/// One cell as its accessor reads it from a row: an SI number, a count, a
+/// text, or not defined. A number that is not finite is not defined.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Val<'a> {
+    /// A number in SI (converted to the column's display unit on writing).
+    Num(f64),
+    /// A count or index (a gear), written without decimals.
+    Int(i64),
+    /// A text (a limit's name), quoted in CSV where it needs it.
+    Text(&'a str),
+    /// Not defined: an empty CSV cell, `null` in JSON.
+    Empty,
+}
+
+impl From<f64> for Val<'_> {
+    fn from(x: f64) -> Self {
+        Val::Num(x)
+    }
+}
+
+impl From<Option<f64>> for Val<'_> {
+    fn from(x: Option<f64>) -> Self {
+        x.map_or(Val::Empty, Val::Num)
+    }
+}
+
+impl<'a> From<&'a str> for Val<'a> {
+    fn from(s: &'a str) -> Self {
+        Val::Text(s)
+    }
+}
+
+/// The accessor of a column: the cell of one row.
+type Get<'a, R> = Box<dyn for<'r> Fn(&'r R) -> Val<'r> + 'a>;
+
+/// A column declaration: how the column is written and how its cell is read
+/// from a row, declared together.
+pub struct Col<'a, R> {
+    /// How the column is named and written.
+    pub spec: Column,
+    get: Get<'a, R>,
+}
+
+impl<'a, R> Col<'a, R> {
+    /// The column `spec` whose cell of a row is `get(row)`.
+    pub fn new<F>(spec: Column, get: F) -> Col<'a, R>
+    where
+        F: for<'r> Fn(&'r R) -> Val<'r> + 'a,
+    {
+        Col {
+            spec,
+            get: Box::new(get),
+        }
+    }
+    /// A column of numbers (or counts) that borrow nothing from the row:
+    /// `get` returns an `f64`, an `Option<f64>` or a [`Val`] without text.
+    pub fn num<F, T>(spec: Column, get: F) -> Col<'a, R>
+    where
+        F: Fn(&R) -> T + 'a,
+        T: Into<Val<'static>>,
+        R: 'a,
+    {
+        Col::new(spec, move |r: &R| get(r).into())
+    }
+    /// This column for rows of type `S` that hold an `R` (`part(s)`): a
+    /// richer sample reuses the columns of the one it extends.
+    pub fn lift<S, F>(self, part: F) -> Col<'a, S>
+    where
+        F: for<'r> Fn(&'r S) -> &'r R + 'a,
+        R: 'static,
+        S: 'static,
+    {
+        let get = self.get;
+        Col::new(self.spec, move |s: &S| get(part(s)))
+    }
+    /// The cell of `row`.
+    pub fn get<'r>(&self, row: &'r R) -> Val<'r> {
+        (self.get)(row)
+    }
+}
+
+/// A result with rows: its rows and its column declarations.
+pub trait Tabular {
+    /// One row of the table.
+    type Row;
+    /// The rows, in table order.
+    fn rows(&self) -> &[Self::Row];
+    /// Every column in order, dynamic ones (a column per gear, per grade)
+    /// included.
+    fn columns(&self) -> Vec<Col<'_, Self::Row>>;
+}
+
+/// A result as a whole document: its command, what it is about, and its
+/// summary (written with unit-suffixed keys by [`Summary`]).
+pub trait Document: Tabular {
+    /// The command that made it (`traction`), the `command` of the JSON.
+    fn command(&self) -> &'static str;
+    /// The vehicle's name (or what the table is of, without a vehicle).
+    fn vehicle(&self) -> &str;
+    /// Writes the summary's keys in order.
+    fn summary(&self, s: &mut Summary);
+}
+
+/// What [`crate::cmd::emit`] writes: a command's result as CSV or JSON.
+pub trait Output {
+    /// The command, which names the batch outputs (`<stem>-<command>.csv`).
+    fn command(&self) -> &'static str;
+    /// The table as CSV.
+    fn write_csv(&self, out: &mut dyn Write) -> io::Result<()>;
+    /// The whole document as JSON.
+    fn write_json(&self, out: &mut dyn Write) -> io::Result<()>;
+}
+
+/// A typed result in the display units of the run.
+pub struct Exported<'a, D> {
+    /// The result, SI.
+    pub doc: &'a D,
+    /// The display units to write it in.
+    pub units: UnitSystem,
+}
+
+impl<'a, D: Document> Exported<'a, D> {
+    /// `doc` to be written in `units`.
+    pub fn new(doc: &'a D, units: UnitSystem) -> Exported<'a, D> {
+        Exported { doc, units }
+    }
+}
+
+impl<D: Document> Output for Exported<'_, D> {
+    fn command(&self) -> &'static str {
+        self.doc.command()
+    }
+    fn write_csv(&self, out: &mut dyn Write) -> io::Result<()> {
+        write_csv(self.doc, self.units, out)
+    }
+    fn write_json(&self, out: &mut dyn Write) -> io::Result<()> {
+        write_json(self.doc, self.units, out)
+    }
+}
+
+/// Appends `x` with `decimals` decimals to `buf`, exactly as `format!("{x:.decimals$}")`
+/// rounds (the exact binary value, ties to even); `-0.000` is written
+/// `0.000` so that tiny negative noise does not change a golden file.
+pub fn push_fixed(buf: &mut String, x: f64, decimals: usize) {
+    let mut digits = [0u8; DIGITS];
+    match fixed_fast(x, decimals, &mut digits) {
+        // The digits are ASCII.
+        Some(start) => buf.push_str(std::str::from_utf8(&digits[start..]).unwrap_or_default()),
+        None => push_fixed_std(buf, x, decimals),
+    }
+}
+
+/// [`push_fixed`] by the standard formatter.
+fn push_fixed_std(buf: &mut String, x: f64, decimals: usize) {
+    let start = buf.len();
+    // Writing to a String cannot fail.
+    let _ = write!(buf, "{x:.decimals$}");
+    let s = &buf[start..];
+    if s.starts_with('-') && s[1..].bytes().all(|c| c == b'0' || c == b'.') {
+        buf.remove(start);
+    }
+}
+
+/// Powers of ten that are exact in `f64` and in `u64`, for the decimals of
+/// [`fixed_fast`].
+const POW10: [u64; 10] = [
+    1,
+    10,
+    100,
+    1_000,
+    10_000,
+    100_000,
+    1_000_000,
+    10_000_000,
+    100_000_000,
+    1_000_000_000,
+];
+
+/// Room for the text of [`fixed_fast`]: a sign, 16 digits (below 2^52) or
+/// 10 (a zero and 9 decimals), and the point.
+const DIGITS: usize = 24;
+
+/// [`push_fixed`] for the common case, without the general float formatter:
+/// `|x| 10^decimals` below 2^52 and at most 9 decimals. The text is written
+/// right-aligned into `out`, and the index of its first byte returned;
+/// `None` (nothing written) outside that case.
+///
+/// `p = fl(|x| 10^d)` has a fraction `f = p − ⌊p⌋` that is exact and a
+/// multiple of the ulp of `p`, as 0.5 is (p < 2^52). So when `f ≠ 0.5` the
+/// exact product `|x| 10^d` lies on the same side of the half as `p` does
+/// (it is within half an ulp of `p`), and only `f = 0.5` needs the rounding
+/// error of the product, which `fma` gives exactly: `|x| 10^d − p`. Zero
+/// error is a true tie, rounded to even, as the standard formatter does.
+fn fixed_fast(x: f64, decimals: usize, out: &mut [u8; DIGITS]) -> Option<usize> {
+    const LIMIT: f64 = (1u64 << 52) as f64;
+    let scale = *POW10.get(decimals)?;
+    let a = x.abs();
+    let p = a * scale as f64;
+    // NaN, infinities and large values go to the standard formatter.
+    if p.is_nan() || p >= LIMIT {
+        return None;
+    }
+    // p ≥ 0 and below 2^52: the conversion truncates, which is the floor,
+    // and both it and the fraction are exact.
+    let mut m = p as u64;
+    let f = p - m as f64;
+    let up = if f == 0.5 {
+        let err = a.mul_add(scale as f64, -p);
+        err > 0.0 || (err == 0.0 && m % 2 == 1)
+    } else {
+        f > 0.5
+    };
+    if up {
+        m += 1;
+    }
+    // From the last digit back; no sign when the value rounds to zero.
+    let negative = m != 0 && x.is_sign_negative();
+    let mut i = DIGITS;
+    for _ in 0..decimals {
+        i -= 1;
+        out[i] = b'0' + (m % 10) as u8;
+        m /= 10;
+    }
+    if decimals > 0 {
+        i -= 1;
+        out[i] = b'.';
+    }
+    loop {
+        i -= 1;
+        out[i] = b'0' + (m % 10) as u8;
+        m /= 10;
+        if m == 0 {
+            break;
+        }
+    }
+    if negative {
+        i -= 1;
+        out[i] = b'-';
+    }
+    Some(i)
+}
+
+/// Bytes gathered before they go to the output.
+const CSV_BUFFER: usize = 1 << 16;
+
+/// Writes CSV records cell by cell into one buffer, numbers formatted in
+/// place (no string per cell). The quoting is the `csv` crate's default
+/// (`QuoteStyle::Necessary`): a field with a comma, a quote, CR or LF is
+/// quoted, its quotes doubled, and a record of nothing at all (one empty
+/// field) is written `""`; records end in `\n`.
+pub(crate) struct CsvCells<W: Write> {
+    out: W,
+    buf: Vec<u8>,
+    /// Bytes of the current record so far.
+    record: usize,
+    /// Fields of the current record so far.
+    fields: usize,
+    scratch: String,
+    units: UnitSystem,
+}
+
+impl<W: Write> CsvCells<W> {
+    /// A writer whose first record is the header of `columns`.
+    pub(crate) fn new<'c>(
+        out: W,
+        columns: impl IntoIterator<Item = &'c Column>,
+        units: UnitSystem,
+    ) -> io::Result<CsvCells<W>> {
+        let mut w = CsvCells {
+            out,
+            buf: Vec::with_capacity(CSV_BUFFER + 1024),
+            record: 0,
+            fields: 0,
+            scratch: String::new(),
+            units,
+        };
+        for c in columns {
+            let name = c.name(units);
+            w.field(name.as_bytes());
+        }
+        w.end_row()?;
+        Ok(w)
+    }
+
+    /// A field as it is, quoted where it needs it.
+    fn field(&mut self, bytes: &[u8]) {
+        let start = self.buf.len();
+        if self.fields > 0 {
+            self.buf.push(b',');
+        }
+        if bytes
+            .iter()
+            .any(|&b| matches!(b, b',' | b'"' | b'\r' | b'\n'))
+        {
+            self.buf.push(b'"');
+            for &b in bytes {
+                if b == b'"' {
+                    self.buf.push(b'"');
+                }
+                self.buf.push(b);
+            }
+            self.buf.push(b'"');
+        } else {
+            self.buf.extend_from_slice(bytes);
+        }
+        self.fields += 1;
+        self.record += self.buf.len() - start;
+    }
+
+    /// One cell of column `col`.
+    pub(crate) fn cell(&mut self, col: &Column, v: Val<'_>) -> io::Result<()> {
+        match v {
+            // Never "NaN" or "inf" in a table: not defined is empty.
+            Val::Num(x) if x.is_finite() => {
+                let x = col.convert(x, self.units);
+                let mut digits = [0u8; DIGITS];
+                match fixed_fast(x, col.decimals, &mut digits) {
+                    // Digits, a point and a sign: never quoted.
+                    Some(i) => self.field(&digits[i..]),
+                    None => {
+                        let mut s = std::mem::take(&mut self.scratch);
+                        s.clear();
+                        push_fixed_std(&mut s, x, col.decimals);
+                        self.field(s.as_bytes());
+                        self.scratch = s;
+                    }
+                }
+            }
+            Val::Num(_) | Val::Empty => self.field(b""),
+            Val::Int(i) => {
+                let mut s = std::mem::take(&mut self.scratch);
+                s.clear();
+                let _ = write!(s, "{i}");
+                self.field(s.as_bytes());
+                self.scratch = s;
+            }
+            Val::Text(s) => self.field(s.as_bytes()),
+        }
+        Ok(())
+    }
+
+    /// Ends the record.
+    pub(crate) fn end_row(&mut self) -> io::Result<()> {
+        if self.record == 0 {
+            self.buf.extend_from_slice(b"\"\"");
+        }
+        self.buf.push(b'\n');
+        self.record = 0;
+        self.fields = 0;
+        if self.buf.len() >= CSV_BUFFER {
+            self.out.write_all(&self.buf)?;
+            self.buf.clear();
+        }
+        Ok(())
+    }
+
+    /// Writes what is buffered and flushes the output.
+    pub(crate) fn flush(&mut self) -> io::Result<()> {
+        self.out.write_all(&self.buf)?;
+        self.buf.clear();
+        self.out.flush()
+    }
+}
+
+/// CSV: the header row of unit-suffixed names, then the rows.
+pub fn write_csv<T: Tabular + ?Sized>(t: &T, units: UnitSystem, out: impl Write) -> io::Result<()> {
+    let cols = t.columns();
+    let mut w = CsvCells::new(out, cols.iter().map(|c| &c.spec), units)?;
+    for row in t.rows() {
+        for c in &cols {
+            w.cell(&c.spec, c.get(row))?;
+        }
+        w.end_row()?;
+    }
+    w.flush()
+}
+
+/// The JSON document: `vehicle`, `command`, `units`, `summary` and `rows`
+/// (one object per row, keyed by column name), full-precision numbers,
+/// serialised straight from the rows.
+pub fn write_json<D: Document + ?Sized>(
+    d: &D,
+    units: UnitSystem,
+    mut out: impl Write,
+) -> io::Result<()> {
+    let cols = d.columns();
+    let names: Vec<String> = cols.iter().map(|c| c.spec.name(units)).collect();
+    let mut summary = Summary::new(units);
+    d.summary(&mut summary);
+    let summary = summary.into_value();
+    let doc = JsonDocument {
+        head: JsonHead {
+            vehicle: d.vehicle(),
+            command: d.command(),
+            units,
+            summary: &summary,
+        },
+        rows: JsonRows {
+            rows: d.rows(),
+            cols: &cols,
+            names: &names,
+            units,
+        },
+    };
+    serde_json::to_writer_pretty(&mut out, &doc)?;
+    out.write_all(b"\n")?;
+    out.flush()
+}
+
+/// [`write_json`] as a value (for tests and callers that inspect it).
+pub fn to_json<D: Document + ?Sized>(d: &D, units: UnitSystem) -> serde_json::Value {
+    let mut out = Vec::new();
+    write_json(d, units, &mut out)
+        .ok()
+        .and_then(|_| serde_json::from_slice(&out).ok())
+        .unwrap_or(serde_json::Value::Null)
+}
+
+/// The document's keys before its rows.
+pub(crate) struct JsonHead<'a> {
+    pub vehicle: &'a str,
+    pub command: &'a str,
+    pub units: UnitSystem,
+    pub summary: &'a serde_json::Value,
+}
+
+struct JsonDocument<'a, R> {
+    head: JsonHead<'a>,
+    rows: JsonRows<'a, R>,
+}
+
+impl<R> Serialize for JsonDocument<'_, R> {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let mut m = s.serialize_map(Some(5))?;
+        self.head.entries(&mut m)?;
+        m.serialize_entry("rows", &self.rows)?;
+        m.end()
+    }
+}
+
+impl JsonHead<'_> {
+    pub(crate) fn entries<M: SerializeMap>(&self, m: &mut M) -> Result<(), M::Error> {
+        m.serialize_entry("vehicle", self.vehicle)?;
+        m.serialize_entry("command", self.command)?;
+        m.serialize_entry("units", self.units.name())?;
+        m.serialize_entry("summary", self.summary)
+    }
+}
+
+struct JsonRows<'a, R> {
+    rows: &'a [R],
+    cols: &'a [Col<'a, R>],
+    names: &'a [String],
+    units: UnitSystem,
+}
+
+impl<R> Serialize for JsonRows<'_, R> {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let mut seq = s.serialize_seq(Some(self.rows.len()))?;
+        for row in self.rows {
+            seq.serialize_element(&JsonRow { t: self, row })?;
+        }
+        seq.end()
+    }
+}
+
+struct JsonRow<'a, R> {
+    t: &'a JsonRows<'a, R>,
+    row: &'a R,
+}
+
+impl<R> Serialize for JsonRow<'_, R> {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let t = self.t;
+        let mut m = s.serialize_map(Some(t.cols.len()))?;
+        for (c, name) in t.cols.iter().zip(t.names) {
+            json_entry(&mut m, name, &c.spec, c.get(self.row), t.units)?;
+        }
+        m.end()
+    }
+}
+
+/// One cell of a JSON row: a number in display units (null if not
+/// finite), an integer, a text or null.
+pub(crate) fn json_entry<M: SerializeMap>(
+    m: &mut M,
+    name: &str,
+    col: &Column,
+    v: Val<'_>,
+    units: UnitSystem,
+) -> Result<(), M::Error> {
+    match v {
+        // A value that cannot be written as a JSON number is null.
+        Val::Num(x) => {
+            m.serialize_entry(name, &Some(col.convert(x, units)).filter(|v| v.is_finite()))
+        }
+        Val::Int(i) => m.serialize_entry(name, &i),
+        Val::Text(t) => m.serialize_entry(name, t),
+        Val::Empty => m.serialize_entry(name, &None::<f64>),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A hand-made result: every kind of cell, a dynamic column per entry
+    /// of `loads`.
+    struct Sample {
+        loads: Vec<&'static str>,
+        rows: Vec<Row>,
+    }
+
+    struct Row {
+        speed: f64,
+        gear: Option<usize>,
+        force: Vec<Option<f64>>,
+        share: f64,
+        who: &'static str,
+    }
+
+    impl Tabular for Sample {
+        type Row = Row;
+        fn rows(&self) -> &[Row] {
+            &self.rows
+        }
+        fn columns(&self) -> Vec<Col<'_, Row>> {
+            let mut c = vec![
+                Col::new(Column::new("speed", Quantity::Speed), |r: &Row| {
+                    r.speed.into()
+                }),
+                Col::new(Column::plain("gear", 0), |r: &Row| {
+                    r.gear.map_or(Val::Empty, |g| Val::Int(g as i64))
+                }),
+            ];
+            c.extend(self.loads.iter().enumerate().map(|(i, name)| {
+                Col::new(
+                    Column::new(format!("force_{name}"), Quantity::Force),
+                    move |r: &Row| r.force[i].into(),
+                )
+            }));
+            c.push(Col::new(Column::plain("share", 3), |r: &Row| {
+                r.share.into()
+            }));
+            c.push(Col::new(Column::plain("who", 0), |r: &Row| r.who.into()));
+            c
+        }
+    }
+
+    impl Document for Sample {
+        fn command(&self) -> &'static str {
+            "sample"
+        }
+        fn vehicle(&self) -> &str {
+            "Car, \"quoted\""
+        }
+        fn summary(&self, s: &mut Summary) {
+            s.num("top_speed", Quantity::Speed, Some(50.0))
+                .num("missing", Quantity::Force, None)
+                .value("gears", 2.into());
+        }
+    }
+
+    fn sample() -> Sample {
+        Sample {
+            loads: vec!["a", "b"],
+            rows: vec![
+                Row {
+                    speed: 10.0,
+                    gear: Some(1),
+                    force: vec![Some(4_448.221_615_260_5), None],
+                    share: -0.0004,
+                    who: "engine",
+                },
+                Row {
+                    speed: 0.0,
+                    gear: None,
+                    force: vec![Some(f64::NAN), Some(-0.04)],
+                    share: 0.12345,
+                    who: "a, b",
+                },
+            ],
+        }
+    }
+
+    fn csv(units: UnitSystem) -> String {
+        let mut out = Vec::new();
+        write_csv(&sample(), units, &mut out).unwrap();
+        String::from_utf8(out).unwrap()
+    }
+
+    #[test]
+    fn csv_header_and_cells_follow_one_declaration() {
+        // 10 m/s = 36 km/h; -0.0004 at 3 decimals is 0.000, not -0.000;
+        // NaN and None are empty; the text with a comma is quoted.
+        assert_eq!(
+            csv(UnitSystem::Si),
+            "speed_kmh,gear,force_a_N,force_b_N,share,who\n\
+             36.00,1,4448.2,,0.000,engine\n\
+             0.00,,,0.0,0.123,\"a, b\"\n"
+        );
+        // US: 10 m/s = 22.369 mph; 4448.22 N = 1000 lbf; -0.04 N is
+        // -0.0090 lbf, "-0.0" at one decimal, written 0.0.
+        assert_eq!(
+            csv(UnitSystem::Us),
+            "speed_mph,gear,force_a_lbf,force_b_lbf,share,who\n\
+             22.37,1,1000.0,,0.000,engine\n\
+             0.00,,,0.0,0.123,\"a, b\"\n"
+        );
+    }
+
+    #[test]
+    fn csv_quotes_like_the_csv_crate() {
+        // The same records through the csv crate and through CsvCells.
+        let texts = [
+            "plain",
+            "a,b",
+            "say \"hi\"",
+            "two\nlines",
+            "cr\r",
+            "",
+            " x ",
+        ];
+        let col = Column::plain("t", 0);
+        let mut ours = Vec::new();
+        let mut w = CsvCells::new(&mut ours, [&col, &col], UnitSystem::Si).unwrap();
+        let mut theirs = csv::Writer::from_writer(Vec::new());
+        theirs.write_record(["t", "t"]).unwrap();
+        for a in texts {
+            for b in texts {
+                w.cell(&col, Val::Text(a)).unwrap();
+                w.cell(&col, Val::Text(b)).unwrap();
+                w.end_row().unwrap();
+                theirs.write_record([a, b]).unwrap();
+            }
+        }
+        // A record of one empty field is `""`, of one text the text.
+        let mut one = Vec::new();
+        let mut w1 = CsvCells::new(&mut one, [&col], UnitSystem::Si).unwrap();
+        let mut theirs1 = csv::Writer::from_writer(Vec::new());
+        theirs1.write_record(["t"]).unwrap();
+        for a in texts {
+            w1.cell(&col, Val::Text(a)).unwrap();
+            w1.end_row().unwrap();
+            theirs1.write_record([a]).unwrap();
+        }
+        w.flush().unwrap();
+        w1.flush().unwrap();
+        drop((w, w1));
+        assert_eq!(ours, theirs.into_inner().unwrap());
+        assert_eq!(one, theirs1.into_inner().unwrap());
+        assert!(String::from_utf8(one).unwrap().contains("\n\"\"\n"));
+    }
+
+    #[test]
+    fn fixed_keeps_decimals_and_drops_the_sign_of_zero() {
+        let f = |x: f64, d: usize| {
+            let mut s = String::from("x");
+            push_fixed(&mut s, x, d);
+            s
+        };
+        assert_eq!(f(1.23456, 2), "x1.23");
+        assert_eq!(f(-0.0004, 3), "x0.000");
+        assert_eq!(f(-0.0006, 3), "x-0.001");
+        assert_eq!(f(-0.4, 0), "x0");
+        assert_eq!(f(-0.0, 1), "x0.0");
+        assert_eq!(f(2.5, 0), "x2");
+        assert_eq!(f(-12.0, 1), "x-12.0");
+    }
+
+    /// The standard formatter's text with the sign of a zero dropped: what
+    /// `push_fixed` must write.
+    fn reference(x: f64, d: usize) -> String {
+        let s = format!("{x:.d$}");
+        match s.strip_prefix('-') {
+            Some(rest) if rest.bytes().all(|c| c == b'0' || c == b'.') => rest.to_string(),
+            _ => s,
+        }
+    }
+
+    #[test]
+    fn fast_fixed_agrees_with_the_standard_formatter() {
+        let check = |x: f64| {
+            for d in 0..=10 {
+                let mut s = String::new();
+                push_fixed(&mut s, x, d);
+                assert_eq!(s, reference(x, d), "{x:e} at {d} decimals");
+            }
+        };
+        // Ties (0.125 at 2 decimals is 12.5 hundredths, to even 0.12),
+        // values just beside them, and the ones whose product rounds onto a
+        // half: 2.675 is 267.4999… hundredths in binary (so 2.67), but
+        // fl(2.675 · 100) = 267.5.
+        for k in 0..2000 {
+            for j in 0..6 {
+                let t = k as f64 / (1u64 << j) as f64 / 1000.0;
+                for x in [t, -t, t.next_up(), t.next_down(), -t.next_up()] {
+                    check(x);
+                }
+            }
+        }
+        for x in [0.285, 1.005, 2.675, 1.0e-5, 4.35, 0.5, 1.5, 2.5, -0.0, 0.0] {
+            check(x);
+            check(-x);
+        }
+        // Pseudo-random values over many magnitudes (a fixed LCG), and the
+        // edges where the fast path hands over to the standard formatter.
+        let mut state: u64 = 0x2545_f491_4f6c_dd1d;
+        for _ in 0..200_000 {
+            state = state
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1);
+            let mantissa = (state >> 11) as f64 / (1u64 << 53) as f64;
+            let exp = ((state >> 3) % 40) as i32 - 20;
+            let x = (mantissa - 0.5) * 10f64.powi(exp);
+            check(x);
+        }
+        for x in [4.5e15, 4.503_599_627_370_495e15, 1e20, f64::MAX, 1e-310] {
+            check(x);
+            check(-x);
+        }
+    }
+
+    #[test]
+    fn json_has_full_precision_nulls_and_the_summary_keys() {
+        let j = to_json(&sample(), UnitSystem::Us);
+        assert_eq!(j["vehicle"], "Car, \"quoted\"");
+        assert_eq!(j["command"], "sample");
+        assert_eq!(j["units"], "us");
+        // 50 m/s = 111.8468… mph.
+        let top = j["summary"]["top_speed_mph"].as_f64().unwrap();
+        assert!((top - 50.0 * 3600.0 / 1609.344).abs() < 1e-12);
+        assert!(j["summary"]["missing_lbf"].is_null());
+        assert_eq!(j["summary"]["gears"], 2);
+        let r0 = &j["rows"][0];
+        assert!((r0["force_a_lbf"].as_f64().unwrap() - 1000.0).abs() < 1e-12);
+        assert!(r0["force_b_lbf"].is_null());
+        assert_eq!(r0["gear"], 1);
+        assert_eq!(r0["share"], -0.0004);
+        assert_eq!(r0["who"], "engine");
+        let r1 = &j["rows"][1];
+        assert!(r1["gear"].is_null() && r1["force_a_lbf"].is_null());
+        // Keys in column order.
+        let keys: Vec<&str> = r1.as_object().unwrap().keys().map(|k| k.as_str()).collect();
+        assert_eq!(
+            keys,
+            [
+                "speed_mph",
+                "gear",
+                "force_a_lbf",
+                "force_b_lbf",
+                "share",
+                "who"
+            ]
+        );
+    }
+
+    /// The CSV header, the length of every CSV record and the keys of every
+    /// JSON row of `d` agree.
+    fn agrees<D: Document>(d: &D, units: UnitSystem) -> usize {
+        let mut out = Vec::new();
+        write_csv(d, units, &mut out).unwrap();
+        // A reader that is not flexible refuses records of another length.
+        let mut rd = csv::Reader::from_reader(out.as_slice());
+        let header: Vec<String> = rd.headers().unwrap().iter().map(String::from).collect();
+        let records = rd.records().collect::<Result<Vec<_>, _>>().unwrap().len();
+        assert_eq!(records, d.rows().len());
+        let j = to_json(d, units);
+        let rows = j["rows"].as_array().unwrap();
+        assert_eq!(rows.len(), records);
+        for row in rows {
+            let keys: Vec<&String> = row.as_object().unwrap().keys().collect();
+            assert_eq!(keys, header.iter().collect::<Vec<_>>());
+        }
+        header.len()
+    }
+
+    #[test]
+    fn every_command_s_header_cells_and_json_keys_agree() {
+        use crate::cmd;
+        use crate::model::braking::BrakeOptions;
+        use crate::model::fixtures::generic_car;
+        use crate::model::ssd::SsdParams;
+        use crate::model::Road;
+        let v = generic_car();
+        let road = Road::level(1.0);
+        let opts = BrakeOptions::default();
+        for u in [UnitSystem::Si, UnitSystem::Us] {
+            // speed, 5 gears, envelope, adhesion limit, available, 2 grades.
+            let t = cmd::traction::build(&v, &road, &[0.0, -0.03], 2.0, u).unwrap();
+            assert_eq!(agrees(&t, u), 1 + 5 + 3 + 2);
+            let g = cmd::grade::build(&v, &road, 2.0, u).unwrap();
+            assert_eq!(agrees(&g, u), 1 + 5 + 1);
+            assert_eq!(agrees(&cmd::topspeed::build(&v, &road), u), 4);
+            assert_eq!(
+                agrees(&cmd::brake::build(&v, &road, &opts, 5.0, u).unwrap(), u),
+                4
+            );
+            assert_eq!(agrees(&cmd::brake::curves(&v, &road, &opts).unwrap(), u), 8);
+            let p = SsdParams::metric();
+            let s = cmd::ssd::build(Some(&v), &road, &p, &[50.0, 80.0], &[0.03]);
+            assert_eq!(agrees(&s, u), 5 + 1 + 2);
+            let s = cmd::ssd::build(None, &road, &p, &[50.0], &[]);
+            assert_eq!(agrees(&s, u), 5);
+            let curves: Vec<_> = crate::model::surface::SURFACES
+                .iter()
+                .map(|s| (s.name.to_string(), s.mf))
+                .collect();
+            let c = cmd::tyre::curve_report("x", &curves, 0.1).unwrap();
+            assert_eq!(agrees(&c, u), 1 + curves.len());
+        }
+    }
+
+    #[test]
+    fn lifted_columns_read_the_inner_row() {
+        struct Outer {
+            inner: Row,
+            extra: f64,
+        }
+        let s = sample();
+        let mut cols: Vec<Col<'_, Outer>> = s
+            .columns()
+            .into_iter()
+            .map(|c| c.lift(|o: &Outer| &o.inner))
+            .collect();
+        cols.push(Col::num(Column::plain("extra", 1), |o: &Outer| o.extra));
+        let o = Outer {
+            inner: sample().rows.into_iter().next().unwrap(),
+            extra: 2.25,
+        };
+        let cells: Vec<Val> = cols.iter().map(|c| c.get(&o)).collect();
+        assert_eq!(
+            cells,
+            [
+                Val::Num(10.0),
+                Val::Int(1),
+                Val::Num(4_448.221_615_260_5),
+                Val::Empty,
+                Val::Num(-0.0004),
+                Val::Text("engine"),
+                Val::Num(2.25),
+            ]
+        );
+    }
+
+    #[test]
+    fn json_text_is_pretty_with_a_final_newline() {
+        struct One;
+        impl Tabular for One {
+            type Row = f64;
+            fn rows(&self) -> &[f64] {
+                &[1.5]
+            }
+            fn columns(&self) -> Vec<Col<'_, f64>> {
+                vec![Col::new(Column::new("t", Quantity::Time), |x: &f64| {
+                    (*x).into()
+                })]
+            }
+        }
+        impl Document for One {
+            fn command(&self) -> &'static str {
+                "one"
+            }
+            fn vehicle(&self) -> &str {
+                "v"
+            }
+            fn summary(&self, _: &mut Summary) {}
+        }
+        let mut out = Vec::new();
+        write_json(&One, UnitSystem::Si, &mut out).unwrap();
+        assert_eq!(
+            String::from_utf8(out).unwrap(),
+            "{\n  \"vehicle\": \"v\",\n  \"command\": \"one\",\n  \"units\": \"si\",\n  \
+             \"summary\": {},\n  \"rows\": [\n    {\n      \"t_s\": 1.5\n    }\n  ]\n}\n"
+        );
+    }
+}
