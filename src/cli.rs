@@ -123,7 +123,7 @@ pub struct OutputArgs {
     /// Render the command's diagram as a PNG file.
     #[arg(long, value_name = "FILE.png", value_parser = values::png_file)]
     pub plot: Option<PathBuf>,
-    /// Batch mode: write <stem>-<command>.csv, .json and .png into DIR.
+    /// Batch mode: write `<stem>-<command>.csv`, `.json` and `.png` into DIR.
     #[arg(long, value_name = "DIR", conflicts_with = "output")]
     pub out_dir: Option<PathBuf>,
     /// Size of the PNG diagram in pixels, width x height.
@@ -338,7 +338,7 @@ pub struct SsdArgs {
     /// Design speeds: a list `30,50,80`, a range `20:130:10`, or both; km/h (mph with --units us).
     #[arg(long, value_name = "LIST", allow_hyphen_values = true, value_parser = list(Quantity::Speed, MARK, false))]
     pub speeds: Option<List>,
-    /// Grades of the ssd_<g>pct columns, percent: a list, a range `-9:9:3`, or both (empty for none).
+    /// Grades of the `ssd_<g>pct` columns, percent: a list, a range `-9:9:3`, or both (empty for none).
     #[arg(
         long,
         value_name = "LIST",

@@ -1,8 +1,8 @@
 //! The typed values of the command line and their clap value parsers.
 //!
 //! Every option is parsed and checked here, when clap reads the command
-//! line, so an invalid value is rejected (exit status 2, clap's "invalid
-//! value '…' for '--option <V>': what was expected") before anything runs.
+//! line, so an invalid value is rejected (exit status 2, clap's `invalid
+//! value '…' for '--option <V>': what was expected`) before anything runs.
 //!
 //! A quantity is kept as written, a [`Measure`]: with a unit it is SI at
 //! once; a bare number stays bare until [`Measure::si`] or
