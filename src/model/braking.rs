@@ -15,6 +15,7 @@
 //! `F_bf / F_b = (l_r + h (μ + f)) / L`, on every grade (Mannering eq. 2.30
 //! and 2.31 give the level-road form).
 
+use super::numeric::{gauss_legendre_5, rk4};
 use super::road::Road;
 use super::vehicle::Vehicle;
 use std::fmt;
@@ -236,25 +237,11 @@ fn check(what: &'static str, value: f64, ok: bool) -> Result<(), BrakeError> {
     }
 }
 
-/// Five-point Gauss–Legendre rule on `[a, b]` (nodes and weights in closed
-/// form: 0, ±⅓√(5 ∓ 2√(10/7)); 128/225, (322 ± 13√70)/900).
-fn gauss5(f: &impl Fn(f64) -> f64, a: f64, b: f64) -> f64 {
-    let r = (10.0f64 / 7.0).sqrt();
-    let x1 = (5.0 - 2.0 * r).sqrt() / 3.0;
-    let x2 = (5.0 + 2.0 * r).sqrt() / 3.0;
-    let s70 = 70f64.sqrt();
-    let w0 = 128.0 / 225.0;
-    let w1 = (322.0 + 13.0 * s70) / 900.0;
-    let w2 = (322.0 - 13.0 * s70) / 900.0;
-    let (c, h) = (0.5 * (a + b), 0.5 * (b - a));
-    h * (w0 * f(c) + w1 * (f(c - h * x1) + f(c + h * x1)) + w2 * (f(c - h * x2) + f(c + h * x2)))
-}
-
 /// Adaptive Gauss–Legendre: a panel is accepted when it agrees with the sum
 /// of its two halves to `tol`, otherwise both halves are refined.
 fn adaptive(f: &impl Fn(f64) -> f64, a: f64, b: f64, whole: f64, tol: f64, depth: u32) -> f64 {
     let m = 0.5 * (a + b);
-    let (left, right) = (gauss5(f, a, m), gauss5(f, m, b));
+    let (left, right) = (gauss_legendre_5(f, a, m), gauss_legendre_5(f, m, b));
     let halves = left + right;
     if depth == 0 || (halves - whole).abs() <= tol || !halves.is_finite() {
         return halves;
@@ -269,7 +256,7 @@ fn integrate(f: impl Fn(f64) -> f64, a: f64, b: f64, breaks: &[f64]) -> f64 {
     pts.push(b);
     pts.windows(2)
         .map(|w| {
-            let whole = gauss5(&f, w[0], w[1]);
+            let whole = gauss_legendre_5(&f, w[0], w[1]);
             adaptive(
                 &f,
                 w[0],
@@ -373,16 +360,14 @@ impl<'a> FullBraking<'a> {
         };
         let dt = duration / BUILD_UP_STEPS as f64;
         let rhs = |t: f64, v: f64| -(t / t_b) * self.decel(v);
-        let (mut v, mut s) = (from, 0.0);
+        // State `[s, v]`: `s' = v`, `v' = rhs(t, v)`.
+        let f = |t: f64, y: &[f64; 2]| [y[1], rhs(t, y[1])];
+        let mut y = [0.0, from];
         for i in 0..BUILD_UP_STEPS {
             let t = dt * i as f64;
-            let k1 = rhs(t, v);
-            let k2 = rhs(t + 0.5 * dt, v + 0.5 * dt * k1);
-            let k3 = rhs(t + 0.5 * dt, v + 0.5 * dt * k2);
-            let k4 = rhs(t + dt, v + dt * k3);
-            s += dt * (v + dt * (k1 + k2 + k3) / 6.0);
-            v += dt * (k1 + 2.0 * k2 + 2.0 * k3 + k4) / 6.0;
+            y = rk4(f, t, &y, f(t, &y), dt);
         }
+        let [s, v] = y;
         let end = if ends_stop { to } else { v.clamp(to, from) };
         Ok((duration, s, end))
     }

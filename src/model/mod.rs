@@ -18,12 +18,12 @@ pub mod adhesion;
 pub mod axle;
 pub mod braking;
 pub mod fixtures;
+pub mod numeric;
 pub mod performance;
 pub mod powertrain;
 pub mod resistance;
 pub mod road;
 pub mod slip;
-pub mod solve;
 pub mod ssd;
 pub mod surface;
 #[cfg(test)]

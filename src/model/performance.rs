@@ -1,8 +1,8 @@
 //! Top speed and gradeability (SPEC §4.7).
 
 use super::adhesion::Limit;
+use super::numeric::{bisect, maximise};
 use super::road::Road;
-use super::solve::{bisect, maximise};
 use super::vehicle::Vehicle;
 
 /// What ends a gear's top speed.

@@ -15,21 +15,7 @@ pub struct TorqueCurve {
 impl TorqueCurve {
     /// Linear interpolation; `None` outside `[first, last]` rpm.
     pub fn at(&self, rpm: f64) -> Option<f64> {
-        let n = self.rpm.len();
-        if n == 0 || !(rpm >= self.rpm[0] && rpm <= self.rpm[n - 1]) {
-            return None;
-        }
-        // The index of the first point above `rpm` (curves are short: a
-        // linear scan beats a binary search and allocates nothing).
-        let k = self
-            .rpm
-            .iter()
-            .position(|&x| x > rpm)
-            .unwrap_or(n - 1)
-            .max(1);
-        let (x0, x1) = (self.rpm[k - 1], self.rpm[k]);
-        let (y0, y1) = (self.torque[k - 1], self.torque[k]);
-        Some(y0 + (y1 - y0) * (rpm - x0) / (x1 - x0))
+        super::numeric::linear(&self.rpm, &self.torque, rpm)
     }
     /// Speed of the highest torque point, rpm (the first one on a plateau).
     pub fn peak_torque_rpm(&self) -> f64 {

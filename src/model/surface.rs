@@ -19,7 +19,7 @@ impl MagicFormula {
     /// Peak of the curve over `κ ∈ [0, 1]`: `(κ_peak, μ_peak)`, by a dense scan
     /// refined with golden-section search.
     pub fn peak(&self) -> (f64, f64) {
-        super::solve::maximise(|k| self.mu(k), 0.0, 1.0, 2000)
+        super::numeric::maximise(|k| self.mu(k), 0.0, 1.0, 2000)
     }
 }
 

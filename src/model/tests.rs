@@ -293,7 +293,7 @@ fn best_grade_per_gear_falls_with_gear() {
 fn closed_form_gradeability_equals_a_brute_force_root() {
     // The closed form against bisection of min(F, F_max(θ)) − F_a − W(f cos θ + sin θ),
     // over drives, adhesion, wind, drag height and both limits.
-    use super::solve::bisect;
+    use super::numeric::bisect;
     for (drive, mu, wind, ha, gear, kmh) in [
         (Drive::Rwd, 1.0, 0.0, 0.55, 0, 30.0),
         (Drive::Rwd, 0.3, 5.0, 0.70, 0, 30.0),

@@ -24,7 +24,7 @@
 //! [`fit_magic_formula_with_slope`] holds the initial slope at a given value
 //! and fits C, D and E only (B = K/(C D)), the seed's procedure exactly.
 
-use super::solve::solve_linear;
+use super::numeric::solve_linear;
 use super::surface::MagicFormula;
 use std::f64::consts::{FRAC_PI_2, PI};
 use std::fmt;

@@ -4,6 +4,7 @@
 //! strategy it gives the same times as the run in time.
 
 use super::Vehicle;
+use crate::model::numeric::GAUSS_LEGENDRE_5;
 use crate::model::road::Road;
 
 /// One speed of the 1/a table.
@@ -39,15 +40,6 @@ pub struct Elapsed {
 /// gear crossovers left inside panels are corners of the envelope, each
 /// costing `O(panel²)`, far below 1e-6 s.
 const PANELS: usize = 400;
-
-/// Five-point Gauss–Legendre nodes and weights on [−1, 1].
-const GL5: [(f64, f64); 5] = [
-    (0.0, 0.568_888_888_888_888_9),
-    (-0.538_469_310_105_683_1, 0.478_628_670_499_366_5),
-    (0.538_469_310_105_683_1, 0.478_628_670_499_366_5),
-    (-0.906_179_845_938_664, 0.236_926_885_056_189_1),
-    (0.906_179_845_938_664, 0.236_926_885_056_189_1),
-];
 
 fn positive_inverse(a: f64) -> Option<f64> {
     (a > 0.0).then(|| 1.0 / a)
@@ -127,7 +119,7 @@ impl Vehicle {
             let dv = (b - a) / panels as f64;
             for k in 0..panels {
                 let mid = a + (k as f64 + 0.5) * dv;
-                for &(node, weight) in &GL5 {
+                for &(node, weight) in &GAUSS_LEGENDRE_5 {
                     let v = mid + 0.5 * dv * node;
                     let inv = positive_inverse(self.best_acceleration(v, road)?.1)?;
                     time += 0.5 * dv * weight * inv;

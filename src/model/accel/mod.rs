@@ -30,9 +30,9 @@
 //! [`super::performance`]; a display adds one.
 
 use super::adhesion::Limit;
+use super::numeric::maximise;
 use super::powertrain::{rpm_to_rad_s, MotorMap, PowerUnit};
 use super::road::Road;
-use super::solve::maximise;
 use super::vehicle::Vehicle;
 use std::fmt;
 

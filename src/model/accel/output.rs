@@ -9,7 +9,7 @@
 //! interpolated one.
 
 use super::{AccelError, AccelRun, AccelSample, Mode, Phase, State, MAX_ROWS};
-use crate::model::solve::bisect;
+use crate::model::numeric::bisect;
 
 /// Crossing of a speed mark.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -60,9 +60,9 @@ use super::accel::{
 };
 use super::accel::{MAX_TIME, MIN_ACCEL};
 use super::adhesion::Limit;
+use super::numeric::solve_linear;
 use super::powertrain::PowerUnit;
 use super::road::Road;
-use super::solve::solve_linear;
 use super::surface::{MagicFormula, DEFAULT_SURFACE};
 use super::vehicle::{Drive, Vehicle};
 use std::f64::consts::PI;

@@ -8,8 +8,8 @@
 
 use super::{AccelError, AccelOptions, Mode, SlipOptions, SlipRun, SlipSample, State};
 use crate::model::accel::{resample_with, DistanceMark, Outcome, SpeedMark};
+use crate::model::numeric::bisect;
 use crate::model::road::Road;
-use crate::model::solve::bisect;
 use crate::model::vehicle::Vehicle;
 
 fn hermite(y0: f64, d0: f64, y1: f64, d1: f64, h: f64, s: f64) -> f64 {

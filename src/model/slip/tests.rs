@@ -306,11 +306,11 @@ fn steady_state_slip_balances_the_wheel_torque() {
     let f = car.rolling_coefficient(s.base.speed);
     let target = (t / r - f * s.fz_rear) / s.fz_rear;
     let (kp, _) = tyre.peak();
-    let kappa = crate::model::solve::bisect(|k| tyre.mu(k) - target, 0.0, kp);
+    let kappa = crate::model::numeric::bisect(|k| tyre.mu(k) - target, 0.0, kp);
     assert!(rel(s.slip_rear, kappa) < 2e-3, "{} vs {kappa}", s.slip_rear);
     // The undriven front wheel rolls with the small negative slip of its
     // rolling resistance alone: μ(κ_f) = −f.
-    let kf = crate::model::solve::bisect(|k| tyre.mu(k) + f, -kp, 0.0);
+    let kf = crate::model::numeric::bisect(|k| tyre.mu(k) + f, -kp, 0.0);
     assert!(rel(s.slip_front, kf) < 2e-3, "{} vs {kf}", s.slip_front);
     // And the slip model's top speed is the quasi-static one within the
     // slip's own effect on the engine speed (under 1 %).
