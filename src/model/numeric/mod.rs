@@ -253,11 +253,12 @@ mod tests {
     #[test]
     fn first_event_finds_the_crossing_to_the_step_resolution() {
         // x(f) = 10 f crosses 3 at f = 0.3: the state returned is just past it.
-        let step = |f: f64| (10.0 * f, ());
-        let (x, ()) = first_event(step, |x, _| *x >= 3.0, (10.0, ()));
+        let step = |f: f64| (10.0 * f, false);
+        let (x, _) = first_event(step, |x, _| *x >= 3.0, (10.0, false));
         assert!((3.0..3.0 + 1e-14).contains(&x), "{x}");
-        // Only the full step fires: the full state comes back unchanged.
-        let (y, ()) = first_event(step, |x, _| *x >= 10.0, (42.0, ()));
+        // Only the full step fires (its evaluation says so): it comes back
+        // unchanged.
+        let (y, _) = first_event(step, |_, full| *full, (42.0, true));
         assert_eq!(y, 42.0);
     }
 
