@@ -23,6 +23,7 @@ pub mod performance;
 pub mod powertrain;
 pub mod resistance;
 pub mod road;
+pub mod run;
 pub mod slip;
 pub mod ssd;
 pub mod surface;

@@ -30,20 +30,20 @@
 //! [`super::performance`]; a display adds one.
 
 use super::adhesion::Limit;
-use super::numeric::maximise;
+use super::numeric::rk4;
 use super::powertrain::{rpm_to_rad_s, MotorMap, PowerUnit};
 use super::road::Road;
+use super::run::{self, Dynamics, Mode, State, Trajectory};
 use super::vehicle::Vehicle;
 use std::fmt;
 
 mod inverse;
-mod output;
+mod marks;
 #[cfg(test)]
 mod tests;
 
 pub use inverse::{Elapsed, InverseAccelRow};
-pub(crate) use output::resample_with;
-pub use output::{DistanceMark, SpeedMark};
+pub use marks::{DistanceMark, SpeedMark};
 
 /// Default integration step, s. RK4 with every kink handled as an event is
 /// far inside the SPEC §4.6 convergence requirement at this step (time to
@@ -68,31 +68,6 @@ pub const MAX_ROWS: usize = 1_000_000;
 pub const QUARTER_MILE: f64 = 402.336;
 /// SPEC §3 `time_to_distance` marks: 100 m, the quarter mile, 1000 m.
 pub const DEFAULT_DISTANCE_MARKS: [f64; 3] = [100.0, QUARTER_MILE, 1000.0];
-
-/// Bisection halvings of the step fraction when locating an event: 2⁻⁶⁰ of a
-/// step is below the f64 resolution of the simulated time.
-const EVENT_HALVINGS: usize = 60;
-
-/// The state just past the first event inside a step that fired at its
-/// end: bisection on the step fraction `f` (each trial a true step of
-/// `f h` from the step's start, `step(f)`), `full` when only the full step
-/// fires. Shared by the quasi-static and the tyre-slip runs.
-pub(crate) fn first_event<S>(step: impl Fn(f64) -> S, fires: impl Fn(&S) -> bool, full: S) -> S {
-    let (mut lo, mut hi) = (0.0f64, 1.0f64);
-    for _ in 0..EVENT_HALVINGS {
-        let mid = 0.5 * (lo + hi);
-        if fires(&step(mid)) {
-            hi = mid;
-        } else {
-            lo = mid;
-        }
-    }
-    if hi == 1.0 {
-        full
-    } else {
-        step(hi)
-    }
-}
 
 /// Up-shift strategy (SPEC §4.6).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -378,66 +353,20 @@ impl fmt::Display for AccelError {
 
 impl std::error::Error for AccelError {}
 
-/// A finished run: the internal samples in time order, the shifts, why it
-/// ended, and the highest acceleration. At a shift two samples share the
-/// same time, the one before and the one after the change; elsewhere the
-/// state between samples is smooth.
-#[derive(Debug, Clone, PartialEq)]
-pub struct AccelRun {
-    /// Never empty; the first is the start, the last the end.
-    pub samples: Vec<AccelSample>,
-    pub shifts: Vec<ShiftEvent>,
-    pub outcome: Outcome,
-    /// Highest acceleration of the run, m/s².
-    pub max_accel: f64,
-    /// The model, for the exact quantities at resampled states.
-    vehicle: Vehicle,
-    road: Road,
-}
+/// A finished quasi-static run: the samples in time order (at a shift two
+/// share the same time, the one before and the one after the change), the
+/// shifts, why it ended and the highest acceleration; see [`Trajectory`].
+pub type AccelRun = Trajectory<QuasiStatic>;
 
 /// Forces and engine speed of one gear at one speed.
 #[derive(Debug, Clone, Copy)]
-pub(crate) struct GearState {
+pub struct GearState {
     pub(crate) phase: Phase,
     pub(crate) rpm: f64,
     pub(crate) traction: f64,
     pub(crate) limit: Limit,
     pub(crate) resistance: f64,
     pub(crate) accel: f64,
-}
-
-/// What the driveline does over one integration interval.
-#[derive(Debug, Clone, Copy, PartialEq)]
-enum Mode {
-    Drive(usize),
-    /// Coasting into gear `to` until time `until`.
-    Shift {
-        to: usize,
-        until: f64,
-    },
-}
-
-impl Mode {
-    fn gear(&self) -> usize {
-        match *self {
-            Mode::Drive(g) | Mode::Shift { to: g, .. } => g,
-        }
-    }
-}
-
-#[derive(Debug, Clone, Copy, PartialEq)]
-struct State {
-    t: f64,
-    x: f64,
-    v: f64,
-}
-
-/// What happens at a state.
-#[derive(Debug, Clone, Copy, PartialEq)]
-enum Action {
-    End(Outcome),
-    Shift { to: usize, reason: ShiftReason },
-    Engage(usize),
 }
 
 impl Vehicle {
@@ -514,33 +443,6 @@ impl Vehicle {
             limit: Limit::Engine,
             resistance,
             accel: -resistance / (self.mass_factor(gear) * self.body.mass),
-        }
-    }
-
-    fn mode_state(&self, mode: Mode, v: f64, road: &Road) -> GearState {
-        match mode {
-            Mode::Drive(g) => self.gear_state(g, v, road),
-            Mode::Shift { to, .. } => self.coast_state(to, v, road),
-        }
-    }
-
-    fn sample_at(&self, mode: Mode, s: &State, road: &Road) -> AccelSample {
-        let gs = self.mode_state(mode, s.v, road);
-        AccelSample {
-            time: s.t,
-            speed: s.v,
-            distance: s.x,
-            gear: mode.gear(),
-            phase: gs.phase,
-            engine_rpm: gs.rpm,
-            accel: gs.accel,
-            traction: gs.traction,
-            resistance: gs.resistance,
-            limited_by: if gs.phase == Phase::Shift {
-                None
-            } else {
-                Some(gs.limit)
-            },
         }
     }
 
@@ -625,18 +527,24 @@ impl Vehicle {
         opts.validate()?;
         let g0 = self.starting_gear(road, opts)?;
         let gears = self.transmission.gears();
-        let sim = Sim {
-            vehicle: self,
-            road,
-            opts,
-            shift_time: if self.transmission.shift_time > 0.0 {
-                self.transmission.shift_time
-            } else {
-                0.0
-            },
-            breakpoints: (0..gears).map(|g| self.breakpoints(g)).collect(),
+        let model = QuasiStatic {
+            vehicle: self.clone(),
+            road: *road,
+            breakpoints: (0..gears)
+                .map(|g| {
+                    let mut b = self.breakpoints(g);
+                    b.sort_by(f64::total_cmp);
+                    b
+                })
+                .collect(),
         };
-        let run = sim.run(g0);
+        let s0 = State {
+            t: 0.0,
+            x: 0.0,
+            v: opts.from,
+            w: [],
+        };
+        let run = run::run(model, opts, opts.dt, Mode::Drive(g0), s0);
         // A run whose numbers overflow is an error, never NaN in a table.
         if let Some(bad) = run
             .samples
@@ -649,245 +557,113 @@ impl Vehicle {
     }
 }
 
-/// One run in progress.
-struct Sim<'a> {
-    vehicle: &'a Vehicle,
-    road: &'a Road,
-    opts: &'a AccelOptions,
-    shift_time: f64,
+/// The quasi-static model as the run engine drives it (docs/model.md §11):
+/// state `(x, v)`, `x' = v`, `v' = a(v)` of the engaged gear, integrated by
+/// the classical RK4 step.
+#[derive(Debug, Clone, PartialEq)]
+pub struct QuasiStatic {
+    vehicle: Vehicle,
+    road: Road,
+    /// Per gear, the speeds of the corners of the right-hand side, sorted.
     breakpoints: Vec<Vec<f64>>,
 }
 
-impl Sim<'_> {
+impl QuasiStatic {
     fn accel(&self, mode: Mode, v: f64) -> f64 {
-        self.vehicle.mode_state(mode, v, self.road).accel
+        self.eval(
+            mode,
+            &State {
+                t: 0.0,
+                x: 0.0,
+                v,
+                w: [],
+            },
+        )
+        .accel
     }
+}
 
-    /// One classical RK4 step of length `h` of `x' = v`, `v' = a(v)`.
-    fn rk4(&self, mode: Mode, s: &State, h: f64) -> State {
-        let k1 = self.accel(mode, s.v);
-        let v2 = s.v + 0.5 * h * k1;
-        let k2 = self.accel(mode, v2);
-        let v3 = s.v + 0.5 * h * k2;
-        let k3 = self.accel(mode, v3);
-        let v4 = s.v + h * k3;
-        let k4 = self.accel(mode, v4);
+impl Dynamics for QuasiStatic {
+    type W = [f64; 0];
+    type Point = GearState;
+    type Sample = AccelSample;
+
+    fn vehicle(&self) -> &Vehicle {
+        &self.vehicle
+    }
+    fn road(&self) -> &Road {
+        &self.road
+    }
+    /// The launch is part of first gear's state (the clutch slips below the
+    /// launch speed), so the quasi-static run never uses [`Mode::Launch`].
+    fn eval(&self, mode: Mode, s: &State<[f64; 0]>) -> GearState {
+        match mode {
+            Mode::Launch | Mode::Drive(_) => self.vehicle.gear_state(mode.gear(), s.v, &self.road),
+            Mode::Shift { to, .. } => self.vehicle.coast_state(to, s.v, &self.road),
+        }
+    }
+    fn step(&self, mode: Mode, s: &State<[f64; 0]>, p: &GearState, h: f64) -> State<[f64; 0]> {
+        let y = rk4(
+            |_t, y: &[f64; 2]| [y[1], self.accel(mode, y[1])],
+            s.t,
+            &[s.x, s.v],
+            [s.v, p.accel],
+            h,
+        );
         State {
             t: s.t + h,
-            x: s.x + h / 6.0 * (s.v + 2.0 * v2 + 2.0 * v3 + v4),
-            v: s.v + h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4),
+            x: y[0],
+            v: y[1],
+            w: [],
         }
     }
-
-    /// Which smooth piece of the right-hand side a state is on: how many
-    /// corners of the gear lie below its speed, and whether adhesion binds.
-    fn side(&self, mode: Mode, s: &State) -> (usize, bool) {
+    fn sample(&self, mode: Mode, s: &State<[f64; 0]>, gs: &GearState) -> AccelSample {
+        AccelSample {
+            time: s.t,
+            speed: s.v,
+            distance: s.x,
+            gear: mode.gear(),
+            phase: gs.phase,
+            engine_rpm: gs.rpm,
+            accel: gs.accel,
+            traction: gs.traction,
+            resistance: gs.resistance,
+            limited_by: if gs.phase == Phase::Shift {
+                None
+            } else {
+                Some(gs.limit)
+            },
+        }
+    }
+    fn w_of(_: &AccelSample) -> ([f64; 0], [f64; 0]) {
+        ([], [])
+    }
+    fn engine_rpm(&self, p: &GearState) -> f64 {
+        p.rpm
+    }
+    fn engine_side_speed(&self, s: &State<[f64; 0]>, _p: &GearState) -> f64 {
+        s.v
+    }
+    fn at_rev_limit(&self, gear: usize, s: &State<[f64; 0]>, _p: &GearState) -> bool {
+        s.v >= self.vehicle.gear_speed_range(gear).1
+    }
+    /// The engaged gear's own acceleration at the state (`vq = v`): the
+    /// point already holds it.
+    fn rule_accel(&self, _gear: usize, _vq: f64, p: &GearState) -> f64 {
+        p.accel
+    }
+    fn at_top_speed(&self, p: &GearState) -> bool {
+        p.accel < MIN_ACCEL
+    }
+    /// How many corners of the gear lie below the speed, and whether
+    /// adhesion binds.
+    fn side(&self, mode: Mode, s: &State<[f64; 0]>, p: &GearState) -> (usize, bool) {
         match mode {
-            Mode::Drive(g) => {
-                let below = self.breakpoints[g].iter().filter(|&&b| b < s.v).count();
-                (
-                    below,
-                    self.vehicle.gear_state(g, s.v, self.road).limit == Limit::Adhesion,
-                )
-            }
+            Mode::Launch | Mode::Drive(_) => (
+                self.breakpoints[mode.gear()].partition_point(|&b| b < s.v),
+                p.limit == Limit::Adhesion,
+            ),
             Mode::Shift { .. } => (0, false),
         }
-    }
-
-    /// The event that fires at state `s`, if any, highest priority first.
-    fn condition(&self, mode: Mode, s: &State) -> Option<Action> {
-        let o = self.opts;
-        let veh = self.vehicle;
-        if o.to.is_some_and(|to| s.v >= to) {
-            return Some(Action::End(Outcome::ReachedSpeed));
-        }
-        if o.distance_limit.is_some_and(|d| s.x >= d) {
-            return Some(Action::End(Outcome::DistanceLimit));
-        }
-        if o.time_limit.is_some_and(|t| s.t >= t) {
-            return Some(Action::End(Outcome::TimeLimit));
-        }
-        if s.t >= MAX_TIME {
-            return Some(Action::End(Outcome::TimeCap));
-        }
-        match mode {
-            Mode::Shift { to, until } => {
-                if s.v <= 0.0 {
-                    Some(Action::End(Outcome::Stalled))
-                } else if s.t >= until {
-                    Some(Action::Engage(to))
-                } else {
-                    None
-                }
-            }
-            Mode::Drive(g) => {
-                let next = g + 1;
-                let may_shift = o.hold_gear.is_none() && veh.gear_runs(next, s.v);
-                if s.v >= veh.gear_speed_range(g).1 {
-                    return Some(if may_shift {
-                        Action::Shift {
-                            to: next,
-                            reason: ShiftReason::RevLimit,
-                        }
-                    } else {
-                        Action::End(Outcome::RevLimit)
-                    });
-                }
-                let here = veh.gear_state(g, s.v, self.road).accel;
-                if may_shift
-                    && o.shift == Shift::Optimal
-                    && veh.gear_state(next, s.v, self.road).accel > here
-                {
-                    return Some(Action::Shift {
-                        to: next,
-                        reason: ShiftReason::Optimal,
-                    });
-                }
-                if here < MIN_ACCEL {
-                    return Some(Action::End(Outcome::TopSpeed));
-                }
-                None
-            }
-        }
-    }
-
-    /// Advance from `s0` by at most `h`, stopping at the first event inside
-    /// the step. `land` is the exact time the full step is meant to reach.
-    fn advance(&self, mode: Mode, s0: &State, h: f64, land: Option<f64>) -> State {
-        let side0 = self.side(mode, s0);
-        let fires = |s: &State| self.condition(mode, s).is_some() || self.side(mode, s) != side0;
-        let full = self.rk4(mode, s0, h);
-        let landed = State {
-            t: land.unwrap_or(full.t),
-            ..full
-        };
-        if !fires(&full) {
-            return landed;
-        }
-        // The smallest step fraction at which an event has fired; the state
-        // returned is just past the event, so the event's condition holds
-        // there and the next step starts on the new smooth piece.
-        first_event(|f| self.rk4(mode, s0, f * h), fires, landed)
-    }
-
-    fn run(&self, g0: usize) -> AccelRun {
-        let veh = self.vehicle;
-        let dt = self.opts.dt;
-        let mut mode = Mode::Drive(g0);
-        let mut s = State {
-            t: 0.0,
-            x: 0.0,
-            v: self.opts.from,
-        };
-        let mut samples = vec![veh.sample_at(mode, &s, self.road)];
-        let mut shifts = Vec::new();
-        // Every step advances time or changes mode (up-shifts only, so at
-        // most one per gear); this bound is a guard, never the normal end.
-        let max_iterations = (MAX_TIME / dt) as usize * 4 + 10_000;
-        let mut outcome = Outcome::TimeCap;
-        for _ in 0..max_iterations {
-            if let Some(action) = self.condition(mode, &s) {
-                match action {
-                    Action::End(o) => {
-                        outcome = o;
-                        break;
-                    }
-                    Action::Shift { to, reason } => {
-                        let from = mode.gear();
-                        shifts.push(ShiftEvent {
-                            from_gear: from,
-                            to_gear: to,
-                            speed: s.v,
-                            time: s.t,
-                            engine_rpm: veh.gear_state(from, s.v, self.road).rpm,
-                            reason,
-                        });
-                        mode = if self.shift_time > 0.0 {
-                            Mode::Shift {
-                                to,
-                                until: s.t + self.shift_time,
-                            }
-                        } else {
-                            Mode::Drive(to)
-                        };
-                    }
-                    Action::Engage(to) => {
-                        // Coasting downhill through a long shift can carry the
-                        // speed past the new gear's rev limit: engage the first
-                        // higher gear that runs (up-shifts only, as elsewhere).
-                        let Some(g) =
-                            (to..veh.transmission.gears()).find(|&g| veh.gear_runs(g, s.v))
-                        else {
-                            outcome = Outcome::Stalled;
-                            break;
-                        };
-                        if let Some(last) = shifts.last_mut() {
-                            last.to_gear = g;
-                        }
-                        mode = Mode::Drive(g);
-                    }
-                }
-                samples.push(veh.sample_at(mode, &s, self.road));
-                continue;
-            }
-            let mut boundary = MAX_TIME;
-            if let Some(t) = self.opts.time_limit {
-                boundary = boundary.min(t);
-            }
-            if let Mode::Shift { until, .. } = mode {
-                boundary = boundary.min(until);
-            }
-            let (h, land) = if boundary - s.t <= dt {
-                (boundary - s.t, Some(boundary))
-            } else {
-                (dt, None)
-            };
-            s = self.advance(mode, &s, h, land);
-            samples.push(veh.sample_at(mode, &s, self.road));
-        }
-        let max_accel = self.max_accel(&samples);
-        AccelRun {
-            samples,
-            shifts,
-            outcome,
-            max_accel,
-            vehicle: veh.clone(),
-            road: *self.road,
-        }
-    }
-
-    /// Highest acceleration: the best sample, refined between its
-    /// neighbours in the same gear (the peak of a torque curve can fall
-    /// between samples).
-    fn max_accel(&self, samples: &[AccelSample]) -> f64 {
-        let drive = |s: &AccelSample| s.phase != Phase::Shift;
-        let mut best: Option<usize> = None;
-        for (i, s) in samples.iter().enumerate() {
-            if drive(s) && best.is_none_or(|b| s.accel > samples[b].accel) {
-                best = Some(i);
-            }
-        }
-        let Some(i) = best else {
-            return samples.first().map_or(0.0, |s| s.accel);
-        };
-        let g = samples[i].gear;
-        let same = |j: usize| {
-            samples
-                .get(j)
-                .filter(|s| drive(s) && s.gear == g)
-                .map(|s| s.speed)
-        };
-        let lo = i.checked_sub(1).and_then(same).unwrap_or(samples[i].speed);
-        let hi = same(i + 1).unwrap_or(samples[i].speed);
-        if hi <= lo {
-            return samples[i].accel;
-        }
-        let (_, a) = maximise(
-            |v| self.vehicle.gear_state(g, v, self.road).accel,
-            lo,
-            hi,
-            8,
-        );
-        a.max(samples[i].accel)
     }
 }

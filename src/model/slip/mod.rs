@@ -55,14 +55,12 @@
 //! quasi-static run, applied at the speed the engine sees (`r ω_c`), so the
 //! two runs shift by the same rules.
 
-use super::accel::{
-    AccelError, AccelOptions, AccelSample, Outcome, Phase, Shift, ShiftEvent, ShiftReason,
-};
-use super::accel::{MAX_TIME, MIN_ACCEL};
+use super::accel::{AccelError, AccelOptions, AccelSample, Phase, MIN_ACCEL};
 use super::adhesion::Limit;
 use super::numeric::solve_linear;
 use super::powertrain::PowerUnit;
 use super::road::Road;
+use super::run::{self, Dynamics, Mode, Trajectory};
 use super::surface::{MagicFormula, DEFAULT_SURFACE};
 use super::vehicle::{Drive, Vehicle};
 use std::f64::consts::PI;
@@ -223,6 +221,15 @@ pub struct SlipSample {
     pub front_share: f64,
 }
 
+impl run::RunSample for SlipSample {
+    fn base(&self) -> &AccelSample {
+        &self.base
+    }
+    fn base_mut(&mut self) -> &mut AccelSample {
+        &mut self.base
+    }
+}
+
 impl SlipSample {
     /// Front wheel speed, rpm.
     pub fn wheel_rpm_front(&self) -> f64 {
@@ -237,71 +244,30 @@ impl SlipSample {
 /// A finished slip run, like [`super::accel::AccelRun`]: the samples in
 /// time order (two at the same time where a shift or the end of the clutch
 /// slip changes the driveline), the shifts, why it ended, the highest
-/// acceleration.
-#[derive(Debug, Clone, PartialEq)]
-pub struct SlipRun {
-    /// Never empty; the first is the start, the last the end.
-    pub samples: Vec<SlipSample>,
-    pub shifts: Vec<ShiftEvent>,
-    pub outcome: Outcome,
-    /// Highest chassis acceleration outside shifts, m/s².
-    pub max_accel: f64,
+/// acceleration; see [`Trajectory`].
+pub type SlipRun = Trajectory<Model>;
+
+impl SlipRun {
     /// The split the run used.
-    pub split: Split,
-    model: Model,
-}
-
-/// What the driveline does over one interval.
-#[derive(Debug, Clone, Copy, PartialEq)]
-enum Mode {
-    /// First gear, the clutch slipping with the engine at its launch speed.
-    Launch,
-    Drive(usize),
-    /// Declutched, coasting into gear `to` until time `until`.
-    Shift {
-        to: usize,
-        until: f64,
-    },
-}
-
-impl Mode {
-    fn gear(&self) -> usize {
-        match *self {
-            Mode::Launch => 0,
-            Mode::Drive(g) | Mode::Shift { to: g, .. } => g,
-        }
-    }
-    fn phase(&self) -> Phase {
-        match self {
-            Mode::Launch => Phase::Launch,
-            Mode::Drive(_) => Phase::Drive,
-            Mode::Shift { .. } => Phase::Shift,
-        }
-    }
-    fn of_sample(s: &AccelSample) -> Mode {
-        match s.phase {
-            Phase::Launch => Mode::Launch,
-            Phase::Drive => Mode::Drive(s.gear),
-            Phase::Shift => Mode::Shift {
-                to: s.gear,
-                until: f64::INFINITY,
-            },
-        }
+    pub fn split(&self) -> Split {
+        self.model.split
     }
 }
 
-#[derive(Debug, Clone, Copy, PartialEq)]
-struct State {
-    t: f64,
-    x: f64,
-    v: f64,
-    wf: f64,
-    wr: f64,
+/// The integrated state `(t, x, v, [ω_f, ω_r])`.
+type State = run::State<[f64; 2]>;
+
+fn phase(mode: Mode) -> Phase {
+    match mode {
+        Mode::Launch => Phase::Launch,
+        Mode::Drive(_) => Phase::Drive,
+        Mode::Shift { .. } => Phase::Shift,
+    }
 }
 
 /// Everything the model gives at one state.
 #[derive(Debug, Clone, Copy, PartialEq)]
-struct Eval {
+pub struct Eval {
     vdot: f64,
     wf_dot: f64,
     wr_dot: f64,
@@ -321,9 +287,10 @@ struct Eval {
     external: f64,
 }
 
-/// The resolved parameters of a run.
+/// The tyre-slip model as the run engine drives it: the resolved
+/// parameters of a run (docs/model.md §12).
 #[derive(Debug, Clone, PartialEq)]
-struct Model {
+pub struct Model {
     /// The vehicle with its drive set to the run's split, for the
     /// quasi-static rules (start check, optimal shifts).
     vehicle: Vehicle,
@@ -342,19 +309,6 @@ struct Model {
 /// `κ = (r ω − v) / max(r ω, v, ε)`.
 pub fn regularised_slip(wheel_speed: f64, v: f64, eps: f64) -> f64 {
     (wheel_speed - v) / wheel_speed.max(v).max(eps)
-}
-
-/// What happens at a state.
-#[derive(Debug, Clone, Copy, PartialEq)]
-enum Action {
-    End(Outcome),
-    Shift {
-        to: usize,
-        reason: ShiftReason,
-    },
-    Engage(usize),
-    /// The clutch stops slipping: first gear driven.
-    Lock,
 }
 
 impl Model {
@@ -570,7 +524,7 @@ impl Model {
 
     fn step_depth(&self, mode: Mode, s: &State, h: f64, depth: usize) -> State {
         let gamma = 1.0 - std::f64::consts::FRAC_1_SQRT_2;
-        let y0 = [s.v, s.wf, s.wr];
+        let y0 = [s.v, s.w[0], s.w[1]];
         let try_step = || -> Option<State> {
             let y1 = self.stage(mode, y0, h * gamma, y0)?;
             let f1 = self.deriv(mode, y1);
@@ -580,8 +534,7 @@ impl Model {
                 t: s.t + h,
                 x: s.x + h * ((1.0 - gamma) * y1[0] + gamma * y2[0]),
                 v: y2[0],
-                wf: y2[1],
-                wr: y2[2],
+                w: [y2[1], y2[2]],
             })
         };
         if let Some(next) = try_step() {
@@ -598,17 +551,16 @@ impl Model {
             t: s.t + h,
             x: s.x + h * s.v,
             v: (s.v + h * f0[0]).max(0.0),
-            wf: s.wf + h * f0[1],
-            wr: s.wr + h * f0[2],
+            w: [s.w[0] + h * f0[1], s.w[1] + h * f0[2]],
         }
     }
 
-    fn sample_at(&self, mode: Mode, s: &State) -> SlipSample {
-        let e = self.eval(mode, s.v, s.wf, s.wr);
+    fn sample_at(&self, mode: Mode, s: &State, p: &Eval) -> SlipSample {
+        let e = *p;
         let share = e.share;
         let driven_spin =
             (share > 0.0 && e.kf > self.peak_slip) || (share < 1.0 && e.kr > self.peak_slip);
-        let phase = mode.phase();
+        let phase = phase(mode);
         SlipSample {
             base: AccelSample {
                 time: s.t,
@@ -632,8 +584,8 @@ impl Model {
             fx_rear: e.fxr,
             fz_front: e.fzf,
             fz_rear: e.fzr,
-            wheel_speed_front: s.wf,
-            wheel_speed_rear: s.wr,
+            wheel_speed_front: s.w[0],
+            wheel_speed_rear: s.w[1],
             wheel_accel_front: e.wf_dot,
             wheel_accel_rear: e.wr_dot,
             torque_front: e.torque_f,
@@ -643,183 +595,79 @@ impl Model {
     }
 }
 
-/// One run in progress.
-struct Sim<'a> {
-    model: &'a Model,
-    opts: &'a AccelOptions,
-    shift_time: f64,
-    dt: f64,
+impl Model {
+    /// The differential's input speed `ω_c = φ ω_f + (1 − φ) ω_r`.
+    fn wc(&self, e: &Eval, s: &State) -> f64 {
+        e.share * s.w[0] + (1.0 - e.share) * s.w[1]
+    }
+
+    /// Whether a driven tyre spins beyond the curve's peak slip.
+    fn spinning(&self, e: &Eval) -> bool {
+        (e.share > 0.0 && e.kf > self.peak_slip) || (e.share < 1.0 && e.kr > self.peak_slip)
+    }
 }
 
-impl Sim<'_> {
-    fn wc(&self, e: &Eval, s: &State) -> f64 {
-        e.share * s.wf + (1.0 - e.share) * s.wr
-    }
+impl Dynamics for Model {
+    type W = [f64; 2];
+    type Point = Eval;
+    type Sample = SlipSample;
 
-    /// The event that fires at state `s`, if any, highest priority first.
-    fn condition(&self, mode: Mode, s: &State) -> Option<Action> {
-        let o = self.opts;
-        let m = self.model;
-        let veh = &m.vehicle;
-        if o.to.is_some_and(|to| s.v >= to) {
-            return Some(Action::End(Outcome::ReachedSpeed));
-        }
-        if o.distance_limit.is_some_and(|d| s.x >= d) {
-            return Some(Action::End(Outcome::DistanceLimit));
-        }
-        if o.time_limit.is_some_and(|t| s.t >= t) {
-            return Some(Action::End(Outcome::TimeLimit));
-        }
-        if s.t >= MAX_TIME {
-            return Some(Action::End(Outcome::TimeCap));
-        }
-        let e = m.eval(mode, s.v, s.wf, s.wr);
-        let wc = self.wc(&e, s);
-        match mode {
-            Mode::Shift { to, until } => {
-                if s.v <= 0.0 {
-                    Some(Action::End(Outcome::Stalled))
-                } else if s.t >= until {
-                    Some(Action::Engage(to))
-                } else {
-                    None
-                }
-            }
-            Mode::Launch => match &veh.power {
-                PowerUnit::Engine(en) if m.rpm_of(0, wc) < en.launch_speed => None,
-                _ => Some(Action::Lock),
-            },
-            Mode::Drive(g) => {
-                let next = g + 1;
-                let vq = m.engine_side_speed(wc);
-                let may_shift = o.hold_gear.is_none() && veh.gear_runs(next, vq);
-                if m.rpm_of(g, wc) >= veh.power.max_speed() {
-                    return Some(if may_shift {
-                        Action::Shift {
-                            to: next,
-                            reason: ShiftReason::RevLimit,
-                        }
-                    } else {
-                        Action::End(Outcome::RevLimit)
-                    });
-                }
-                // No optimal up-shift while a driven tyre spins beyond the
-                // curve's peak: the acceleration is then the tyre's, not the
-                // gear's, and the engine speed overstates the road speed (a
-                // truck launching on its spinning rear axle would shift
-                // into a gear it cannot pull once the tyres grip).
-                let spinning =
-                    (e.share > 0.0 && e.kf > m.peak_slip) || (e.share < 1.0 && e.kr > m.peak_slip);
-                if may_shift
-                    && !spinning
-                    && o.shift == Shift::Optimal
-                    && veh.gear_state(next, vq, &m.road).accel
-                        > veh.gear_state(g, vq, &m.road).accel
-                {
-                    return Some(Action::Shift {
-                        to: next,
-                        reason: ShiftReason::Optimal,
-                    });
-                }
-                // Top speed: neither the chassis nor the driveline still
-                // accelerates (a wheel spinning up is not the end).
-                let wc_dot = e.share * e.wf_dot + (1.0 - e.share) * e.wr_dot;
-                if e.vdot < MIN_ACCEL && m.r() * wc_dot < MIN_ACCEL {
-                    return Some(Action::End(Outcome::TopSpeed));
-                }
-                None
-            }
-        }
+    fn vehicle(&self) -> &Vehicle {
+        &self.vehicle
     }
-
-    /// Advance from `s0` by at most `h`, stopping just past the first event
-    /// inside the step. `land` is the exact time the full step is meant to
-    /// reach.
-    fn advance(&self, mode: Mode, s0: &State, h: f64, land: Option<f64>) -> State {
-        let fires = |s: &State| self.condition(mode, s).is_some();
-        let full = self.model.step(mode, s0, h);
-        let landed = State {
-            t: land.unwrap_or(full.t),
-            ..full
-        };
-        if !fires(&full) {
-            return landed;
-        }
-        crate::model::accel::first_event(|f| self.model.step(mode, s0, f * h), fires, landed)
+    fn road(&self) -> &Road {
+        &self.road
     }
-
-    fn run(&self, mode0: Mode, v0: f64) -> (Vec<SlipSample>, Vec<ShiftEvent>, Outcome) {
-        let m = self.model;
-        let r = m.r();
-        let mut mode = mode0;
-        let mut s = State {
-            t: 0.0,
-            x: 0.0,
-            v: v0,
-            wf: v0 / r,
-            wr: v0 / r,
-        };
-        let mut samples = vec![m.sample_at(mode, &s)];
-        let mut shifts = Vec::new();
-        let max_iterations = (MAX_TIME / self.dt) as usize * 4 + 10_000;
-        let mut outcome = Outcome::TimeCap;
-        for _ in 0..max_iterations {
-            if let Some(action) = self.condition(mode, &s) {
-                match action {
-                    Action::End(o) => {
-                        outcome = o;
-                        break;
-                    }
-                    Action::Lock => mode = Mode::Drive(0),
-                    Action::Shift { to, reason } => {
-                        let from = mode.gear();
-                        let e = m.eval(mode, s.v, s.wf, s.wr);
-                        shifts.push(ShiftEvent {
-                            from_gear: from,
-                            to_gear: to,
-                            speed: s.v,
-                            time: s.t,
-                            engine_rpm: e.engine_rpm,
-                            reason,
-                        });
-                        mode = if self.shift_time > 0.0 {
-                            Mode::Shift {
-                                to,
-                                until: s.t + self.shift_time,
-                            }
-                        } else {
-                            Mode::Drive(to)
-                        };
-                    }
-                    Action::Engage(to) => {
-                        let e = m.eval(mode, s.v, s.wf, s.wr);
-                        let vq = m.engine_side_speed(self.wc(&e, &s));
-                        if !m.vehicle.gear_runs(to, vq) {
-                            outcome = Outcome::Stalled;
-                            break;
-                        }
-                        mode = Mode::Drive(to);
-                    }
-                }
-                samples.push(m.sample_at(mode, &s));
-                continue;
+    fn eval(&self, mode: Mode, s: &State) -> Eval {
+        Model::eval(self, mode, s.v, s.w[0], s.w[1])
+    }
+    fn step(&self, mode: Mode, s: &State, _p: &Eval, h: f64) -> State {
+        Model::step(self, mode, s, h)
+    }
+    fn sample(&self, mode: Mode, s: &State, p: &Eval) -> SlipSample {
+        self.sample_at(mode, s, p)
+    }
+    fn w_of(s: &SlipSample) -> ([f64; 2], [f64; 2]) {
+        (
+            [s.wheel_speed_front, s.wheel_speed_rear],
+            [s.wheel_accel_front, s.wheel_accel_rear],
+        )
+    }
+    fn engine_rpm(&self, e: &Eval) -> f64 {
+        e.engine_rpm
+    }
+    fn engine_side_speed(&self, s: &State, e: &Eval) -> f64 {
+        Model::engine_side_speed(self, self.wc(e, s))
+    }
+    fn at_rev_limit(&self, gear: usize, s: &State, e: &Eval) -> bool {
+        self.rpm_of(gear, self.wc(e, s)) >= self.vehicle.power.max_speed()
+    }
+    /// No optimal up-shift while a driven tyre spins beyond the curve's
+    /// peak: the acceleration is then the tyre's, not the gear's, and the
+    /// engine speed overstates the road speed (a truck launching on its
+    /// spinning rear axle would shift into a gear it cannot pull once the
+    /// tyres grip).
+    fn may_shift_optimally(&self, e: &Eval) -> bool {
+        !self.spinning(e)
+    }
+    /// Top speed: neither the chassis nor the driveline still accelerates
+    /// (a wheel spinning up is not the end).
+    fn at_top_speed(&self, e: &Eval) -> bool {
+        let wc_dot = e.share * e.wf_dot + (1.0 - e.share) * e.wr_dot;
+        e.vdot < MIN_ACCEL && self.r() * wc_dot < MIN_ACCEL
+    }
+    /// The clutch locks when first gear's engine speed reaches the launch
+    /// speed (a motor has no clutch).
+    fn launch_ends(&self, s: &State, e: &Eval) -> bool {
+        match &self.vehicle.power {
+            // Locked unless the engine speed is known to be below the launch
+            // speed (a NaN locks, as it always has).
+            PowerUnit::Engine(en) => {
+                self.rpm_of(0, self.wc(e, s)).partial_cmp(&en.launch_speed)
+                    != Some(std::cmp::Ordering::Less)
             }
-            let mut boundary = MAX_TIME;
-            if let Some(t) = self.opts.time_limit {
-                boundary = boundary.min(t);
-            }
-            if let Mode::Shift { until, .. } = mode {
-                boundary = boundary.min(until);
-            }
-            let (h, land) = if boundary - s.t <= self.dt {
-                (boundary - s.t, Some(boundary))
-            } else {
-                (self.dt, None)
-            };
-            s = self.advance(mode, &s, h, land);
-            samples.push(m.sample_at(mode, &s));
+            PowerUnit::Motor(_) => true,
         }
-        (samples, shifts, outcome)
     }
 }
 
@@ -859,30 +707,12 @@ impl Vehicle {
         {
             return Err(AccelError::InvalidVehicle);
         }
-        let sim = Sim {
-            model: &model,
-            opts,
-            shift_time: veh.transmission.shift_time.max(0.0),
-            dt: slip.dt,
+        let s0 = State {
+            t: 0.0,
+            x: 0.0,
+            v: v0,
+            w: [v0 / r, v0 / r],
         };
-        let (samples, shifts, outcome) = sim.run(mode0, v0);
-        let max_accel = samples
-            .iter()
-            .filter(|s| s.base.phase != Phase::Shift)
-            .map(|s| s.base.accel)
-            .fold(f64::NEG_INFINITY, f64::max);
-        let max_accel = if max_accel.is_finite() {
-            max_accel
-        } else {
-            samples[0].base.accel
-        };
-        Ok(SlipRun {
-            samples,
-            shifts,
-            outcome,
-            max_accel,
-            split: model.split,
-            model,
-        })
+        Ok(run::run(model, opts, slip.dt, mode0, s0))
     }
 }

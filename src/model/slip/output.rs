@@ -1,177 +1,10 @@
-//! What a slip run reports: the state at any time, the table at a fixed
-//! output interval, the crossing of speed and distance marks, and the sweep
-//! of the torque split.
-//!
-//! Between two samples `x`, `v`, `ω_f` and `ω_r` are cubic Hermite
-//! interpolants with their derivatives (`v`, `v̇`, `ω̇_f`, `ω̇_r`); the forces
-//! and slips of an output row are then the model's own values at that state.
+//! The sweep of the torque split: one slip run per front share, the shares
+//! run in parallel on all cores, the results in the order of the shares.
 
-use super::{AccelError, AccelOptions, Mode, SlipOptions, SlipRun, SlipSample, State};
-use crate::model::accel::{resample_with, DistanceMark, Outcome, SpeedMark};
-use crate::model::numeric::bisect;
+use super::{AccelError, AccelOptions, SlipOptions};
+use crate::model::accel::Outcome;
 use crate::model::road::Road;
 use crate::model::vehicle::Vehicle;
-
-fn hermite(y0: f64, d0: f64, y1: f64, d1: f64, h: f64, s: f64) -> f64 {
-    let s2 = s * s;
-    let s3 = s2 * s;
-    (2.0 * s3 - 3.0 * s2 + 1.0) * y0
-        + (s3 - 2.0 * s2 + s) * h * d0
-        + (-2.0 * s3 + 3.0 * s2) * y1
-        + (s3 - s2) * h * d1
-}
-
-/// The integrated state at time `t` between samples `a` and `b`.
-fn interpolate(a: &SlipSample, b: &SlipSample, t: f64) -> State {
-    let h = b.base.time - a.base.time;
-    let s = if h > 0.0 {
-        ((t - a.base.time) / h).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    let (pa, pb) = (&a.base, &b.base);
-    State {
-        t,
-        x: hermite(pa.distance, pa.speed, pb.distance, pb.speed, h, s),
-        v: hermite(pa.speed, pa.accel, pb.speed, pb.accel, h, s).max(0.0),
-        wf: hermite(
-            a.wheel_speed_front,
-            a.wheel_accel_front,
-            b.wheel_speed_front,
-            b.wheel_accel_front,
-            h,
-            s,
-        ),
-        wr: hermite(
-            a.wheel_speed_rear,
-            a.wheel_accel_rear,
-            b.wheel_speed_rear,
-            b.wheel_accel_rear,
-            h,
-            s,
-        ),
-    }
-}
-
-impl SlipRun {
-    pub fn start(&self) -> &SlipSample {
-        &self.samples[0]
-    }
-    pub fn end(&self) -> &SlipSample {
-        &self.samples[self.samples.len() - 1]
-    }
-    /// Duration of the run, s.
-    pub fn duration(&self) -> f64 {
-        self.end().base.time
-    }
-
-    fn state_in(&self, i: usize, t: f64) -> SlipSample {
-        let (a, b) = (&self.samples[i], &self.samples[i + 1]);
-        let s = interpolate(a, b, t);
-        self.model.sample_at(Mode::of_sample(&a.base), &s)
-    }
-
-    /// The state at time `t` (s), `None` outside `[0, duration]`; at the
-    /// instant of a change of the driveline, the state after it.
-    pub fn at_time(&self, t: f64) -> Option<SlipSample> {
-        let p = self.samples.partition_point(|s| s.base.time <= t);
-        if p == 0 {
-            return None;
-        }
-        let prev = &self.samples[p - 1];
-        if prev.base.time == t {
-            return Some(*prev);
-        }
-        if p == self.samples.len() {
-            return None;
-        }
-        Some(self.state_in(p - 1, t))
-    }
-
-    /// The run at `t = 0, every, 2·every, …` up to its end.
-    pub fn resample(&self, every: f64) -> Result<Vec<SlipSample>, AccelError> {
-        resample_with(
-            self.duration(),
-            every,
-            |t| self.at_time(t),
-            *self.end(),
-            |row, t| row.base.time = t,
-        )
-    }
-
-    /// Time and distance at which the run first reaches each speed (m/s).
-    pub fn time_to_speed(&self, marks: &[f64]) -> Vec<SpeedMark> {
-        marks
-            .iter()
-            .map(|&mark| {
-                let hit = self
-                    .crossing(mark, |s| s.v)
-                    .map(|(i, t)| (t, self.state_at_crossing(i, t).base.distance));
-                SpeedMark {
-                    speed: mark,
-                    time: hit.map(|h| h.0),
-                    distance: hit.map(|h| h.1),
-                }
-            })
-            .collect()
-    }
-
-    /// Time and speed at which the run first covers each distance (m).
-    pub fn time_to_distance(&self, marks: &[f64]) -> Vec<DistanceMark> {
-        marks
-            .iter()
-            .map(|&mark| {
-                let hit = self
-                    .crossing(mark, |s| s.x)
-                    .map(|(i, t)| (t, self.state_at_crossing(i, t).base.speed));
-                DistanceMark {
-                    distance: mark,
-                    time: hit.map(|h| h.0),
-                    speed: hit.map(|h| h.1),
-                }
-            })
-            .collect()
-    }
-
-    fn state_at_crossing(&self, i: usize, t: f64) -> SlipSample {
-        if i + 1 < self.samples.len() && self.samples[i].base.time < t {
-            self.state_in(i, t)
-        } else {
-            self.samples[i]
-        }
-    }
-
-    /// First time the quantity `q` of the interpolated state reaches `mark`.
-    fn crossing(&self, mark: f64, q: impl Fn(&State) -> f64) -> Option<(usize, f64)> {
-        if !mark.is_finite() {
-            return None;
-        }
-        let at = |s: &SlipSample| {
-            q(&State {
-                t: s.base.time,
-                x: s.base.distance,
-                v: s.base.speed,
-                wf: s.wheel_speed_front,
-                wr: s.wheel_speed_rear,
-            })
-        };
-        let j = self.samples.iter().position(|s| at(s) >= mark)?;
-        if j == 0 {
-            return (at(&self.samples[0]) == mark).then_some((0, 0.0));
-        }
-        let (a, b) = (&self.samples[j - 1], &self.samples[j]);
-        let t = if at(b) == mark || a.base.time >= b.base.time {
-            b.base.time
-        } else {
-            bisect(
-                |t| q(&interpolate(a, b, t)) - mark,
-                a.base.time,
-                b.base.time,
-            )
-        };
-        Some((j - 1, t))
-    }
-}
 
 /// One run of a split sweep: the front torque share and the time and speed
 /// at the end mark (`None` where the run did not reach it or could not
@@ -252,8 +85,7 @@ impl Vehicle {
                 expected: "an end mark: a distance limit or an end speed",
             });
         }
-        let mut points = Vec::with_capacity(shares.len());
-        for &share in shares {
+        let point = |share: f64| -> Result<SplitPoint, AccelError> {
             let so = SlipOptions {
                 front_share: Some(share),
                 ..*slip
@@ -261,13 +93,12 @@ impl Vehicle {
             let run = match self.accelerate_slip(road, opts, &so) {
                 Ok(r) => r,
                 Err(AccelError::CannotMoveOff { .. }) | Err(AccelError::NoAcceleration { .. }) => {
-                    points.push(SplitPoint {
+                    return Ok(SplitPoint {
                         front_share: share,
                         time: None,
                         speed: None,
                         outcome: None,
                     });
-                    continue;
                 }
                 Err(e) => return Err(e),
             };
@@ -282,13 +113,42 @@ impl Vehicle {
                     (m.time, m.time.map(|_| to))
                 }
             };
-            points.push(SplitPoint {
+            Ok(SplitPoint {
                 front_share: share,
                 time,
                 speed,
                 outcome: Some(run.outcome),
-            });
-        }
+            })
+        };
+        // The runs are independent: a thread per core, each taking every
+        // n-th share; the points are put back in the order of the shares,
+        // and the first error in that order is the sweep's.
+        let threads = std::thread::available_parallelism()
+            .map_or(1, |n| n.get())
+            .clamp(1, shares.len().max(1));
+        let mut results: Vec<Option<Result<SplitPoint, AccelError>>> = vec![None; shares.len()];
+        std::thread::scope(|scope| {
+            let handles: Vec<_> = (0..threads)
+                .map(|k| {
+                    let point = &point;
+                    scope.spawn(move || {
+                        (k..shares.len())
+                            .step_by(threads)
+                            .map(|i| (i, point(shares[i])))
+                            .collect::<Vec<_>>()
+                    })
+                })
+                .collect();
+            for h in handles {
+                for (i, r) in h.join().expect("a split-sweep run panicked") {
+                    results[i] = Some(r);
+                }
+            }
+        });
+        let points = results
+            .into_iter()
+            .map(|r| r.expect("every share is run"))
+            .collect::<Result<Vec<_>, _>>()?;
         let mut best: Option<usize> = None;
         for (i, p) in points.iter().enumerate() {
             if let Some(t) = p.time {

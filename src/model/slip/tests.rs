@@ -1,5 +1,6 @@
 use super::*;
 use crate::model::accel::QUARTER_MILE;
+use crate::model::accel::{Outcome, Shift, ShiftReason};
 use crate::model::fixtures::{electric_car, generic_car};
 use crate::model::powertrain::{rpm_to_rad_s, Motor, MotorMap};
 use crate::model::surface::surface;
@@ -173,8 +174,7 @@ fn free_rolling_vehicle_decelerates_by_the_rolling_offset_alone() {
         t: 0.0,
         x: 0.0,
         v: 20.0,
-        wf: 20.0 / r,
-        wr: 20.0 / r,
+        w: [20.0 / r, 20.0 / r],
     };
     let mut at = Vec::new();
     for i in 0..=2000 {
@@ -190,7 +190,7 @@ fn free_rolling_vehicle_decelerates_by_the_rolling_offset_alone() {
     assert!(rel(measured, expected) < 1e-4, "{measured} vs {expected}");
     // The loads are SPEC §4.4 with that deceleration (axle_loads, an
     // independent implementation), and add up to W.
-    let e = model.eval(mode, at[2].v, at[2].wf, at[2].wr);
+    let e = model.eval(mode, at[2].v, at[2].w[0], at[2].w[1]);
     let loads = car.axle_loads(&road, 0.0, e.vdot);
     assert!((e.fzf - loads.front).abs() < 1e-6 && (e.fzr - loads.rear).abs() < 1e-6);
     assert!((e.fzf + e.fzr - car.weight()).abs() < 1e-6);
@@ -326,20 +326,14 @@ fn steady_state_slip_balances_the_wheel_torque() {
 
 /// One classical RK4 step of the same right-hand side.
 fn rk4(model: &Model, mode: Mode, s: &State, h: f64) -> State {
-    let y = [s.v, s.wf, s.wr];
-    let add = |a: [f64; 3], k: [f64; 3], c: f64| std::array::from_fn(|i| a[i] + c * k[i]);
-    let k1 = model.deriv(mode, y);
-    let k2 = model.deriv(mode, add(y, k1, 0.5 * h));
-    let k3 = model.deriv(mode, add(y, k2, 0.5 * h));
-    let k4 = model.deriv(mode, add(y, k3, h));
-    let n: [f64; 3] =
-        std::array::from_fn(|i| y[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]));
+    let y = [s.v, s.w[0], s.w[1]];
+    let f = |_t: f64, y: &[f64; 3]| model.deriv(mode, *y);
+    let n = crate::model::numeric::rk4(f, s.t, &y, f(s.t, &y), h);
     State {
         t: s.t + h,
         x: s.x + h * s.v,
         v: n[0],
-        wf: n[1],
-        wr: n[2],
+        w: [n[1], n[2]],
     }
 }
 
@@ -368,15 +362,14 @@ fn wheel_modes_are_stiff_and_explicit_rk4_fails_where_sdirk_does_not() {
         t: 0.0,
         x: 0.0,
         v: 0.0,
-        wf: 0.0,
-        wr: 0.0,
+        w: [0.0, 0.0],
     };
     let (mut a, mut b) = (start, start);
     for _ in 0..40 {
         a = rk4(&model, Mode::Launch, &a, h);
         b = model.step(Mode::Launch, &b, h);
     }
-    let kf = |s: &State| regularised_slip(r * s.wf, s.v, DEFAULT_SLIP_EPS);
+    let kf = |s: &State| regularised_slip(r * s.w[0], s.v, DEFAULT_SLIP_EPS);
     let mut c = start;
     for _ in 0..2000 {
         c = model.step(Mode::Launch, &c, h / 50.0);
@@ -593,7 +586,7 @@ fn ideal_awd_splits_by_the_normal_loads() {
         ..SlipOptions::new(tyre)
     };
     let r = slip_run(&car, &road, &o, &so);
-    assert_eq!(r.split, Split::LoadProportional);
+    assert_eq!(r.split(), Split::LoadProportional);
     for s in &r.samples[1..] {
         assert!((s.front_share - s.fz_front / (s.fz_front + s.fz_rear)).abs() < 1e-12);
     }

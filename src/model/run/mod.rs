@@ -1,0 +1,582 @@
+//! The one run engine of every time-domain acceleration run
+//! (docs/model.md §11 "Integration", "Output"; §12 "Driveline rules").
+//!
+//! A model — the quasi-static one of [`super::accel`] or the tyre-slip one
+//! of [`super::slip`] — plugs in through [`Dynamics`]: its state beyond
+//! `(t, x, v)`, what it evaluates at a state, its step and its sample. The
+//! engine owns everything else, once for every model:
+//!
+//! - the driver loop: the end conditions (end speed, distance, time, the
+//!   guard on time), the rev limit, the top speed, the stall;
+//! - the shift and engage policy: up-shifts only, at the rev limit or (the
+//!   `optimal` strategy) as soon as the next gear's quasi-static
+//!   acceleration is higher at the speed the engine sees; after a shift the
+//!   first gear from the one chosen upwards that runs at that speed is
+//!   engaged, and the run stalls only when none does;
+//! - the location of an event inside a step ([`first_event`]) and the
+//!   landing of a step on a time event;
+//! - the speed is never negative: the vehicle does not roll backwards, in
+//!   a step or between samples;
+//! - the [`Trajectory`]: the state at any time (cubic Hermite interpolation
+//!   of the integrated state, then the model's own evaluation), the table at
+//!   a fixed interval, the crossings of speed and distance marks, and the
+//!   highest acceleration (see [`Trajectory::max_accel`]).
+
+use super::accel::{
+    AccelError, AccelOptions, AccelSample, DistanceMark, Outcome, Phase, Shift, ShiftEvent,
+    ShiftReason, SpeedMark, MAX_ROWS, MAX_TIME,
+};
+use super::numeric::{bisect, first_event, hermite};
+use super::road::Road;
+use super::vehicle::Vehicle;
+
+#[cfg(test)]
+mod tests;
+
+/// What the driveline does over one interval of a run.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Mode {
+    /// First gear, the clutch slipping with the engine at its launch speed
+    /// (a model may instead fold the launch into [`Mode::Drive`] of gear 0).
+    Launch,
+    /// In this gear (0-based), full throttle.
+    Drive(usize),
+    /// Declutched, coasting into gear `to` until time `until`.
+    Shift {
+        /// The gear being engaged, 0-based.
+        to: usize,
+        /// When the shift ends, s.
+        until: f64,
+    },
+}
+
+impl Mode {
+    /// The engaged gear, or the gear being engaged during a shift.
+    pub fn gear(&self) -> usize {
+        match *self {
+            Mode::Launch => 0,
+            Mode::Drive(g) | Mode::Shift { to: g, .. } => g,
+        }
+    }
+}
+
+/// The integrated state of a run: time, distance, speed and the model's
+/// own state `w` (e.g. the wheel speeds). SI units.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct State<W> {
+    /// s
+    pub t: f64,
+    /// m
+    pub x: f64,
+    /// m/s
+    pub v: f64,
+    /// The model's further state variables.
+    pub w: W,
+}
+
+/// A sample of a run: the quantities every model reports.
+pub trait RunSample: Copy {
+    /// The time, speed, distance, gear, phase, engine speed and forces.
+    fn base(&self) -> &AccelSample;
+    /// The same, to change (the engine stamps a resampled row's time).
+    fn base_mut(&mut self) -> &mut AccelSample;
+}
+
+impl RunSample for AccelSample {
+    fn base(&self) -> &AccelSample {
+        self
+    }
+    fn base_mut(&mut self) -> &mut AccelSample {
+        self
+    }
+}
+
+/// A model of the vehicle's motion, as the run engine sees it.
+pub trait Dynamics: Sized {
+    /// The model's state beyond `(t, x, v)`, as an array of f64.
+    type W: Copy + Default + AsRef<[f64]> + AsMut<[f64]>;
+    /// Everything the model evaluates at one state, computed once per state
+    /// and shared by the step, the event checks and the sample. It must not
+    /// depend on the state's time.
+    type Point: Clone;
+    /// One sample of the run.
+    type Sample: RunSample;
+
+    /// The vehicle whose gears the shift rules use.
+    fn vehicle(&self) -> &Vehicle;
+    /// The road of the run.
+    fn road(&self) -> &Road;
+    /// The model at state `s` in `mode`.
+    fn eval(&self, mode: Mode, s: &State<Self::W>) -> Self::Point;
+    /// One integration step of length `h` from `s`, where the model gave `p`.
+    fn step(&self, mode: Mode, s: &State<Self::W>, p: &Self::Point, h: f64) -> State<Self::W>;
+    /// The sample at `s`.
+    fn sample(&self, mode: Mode, s: &State<Self::W>, p: &Self::Point) -> Self::Sample;
+    /// The model's state `w` of a sample and its time derivative (for the
+    /// interpolation between samples).
+    fn w_of(sample: &Self::Sample) -> (Self::W, Self::W);
+    /// Engine speed, rpm.
+    fn engine_rpm(&self, p: &Self::Point) -> f64;
+    /// The speed the engine sees: the vehicle speed at which the
+    /// quasi-static model has the same engine speed, m/s. The gear rules
+    /// (which gear runs, which accelerates more) are applied at it.
+    fn engine_side_speed(&self, s: &State<Self::W>, p: &Self::Point) -> f64;
+    /// Whether the engine has reached its rev limit in `gear`.
+    fn at_rev_limit(&self, gear: usize, s: &State<Self::W>, p: &Self::Point) -> bool;
+    /// The quasi-static acceleration of `gear` at the engine-side speed `vq`
+    /// (the quantity the optimal strategy compares).
+    fn rule_accel(&self, gear: usize, vq: f64, _p: &Self::Point) -> f64 {
+        self.vehicle().gear_state(gear, vq, self.road()).accel
+    }
+    /// Whether an optimal up-shift may happen now (the slip model holds the
+    /// gear while a driven tyre spins).
+    fn may_shift_optimally(&self, _p: &Self::Point) -> bool {
+        true
+    }
+    /// Whether the run has reached its top speed in the engaged gear.
+    fn at_top_speed(&self, p: &Self::Point) -> bool;
+    /// Whether the clutch stops slipping (in [`Mode::Launch`]).
+    fn launch_ends(&self, _s: &State<Self::W>, _p: &Self::Point) -> bool {
+        true
+    }
+    /// Which smooth piece of the right-hand side a state is on; a change of
+    /// piece inside a step is an event, so no step straddles a kink. The
+    /// default has one piece.
+    fn side(&self, _mode: Mode, _s: &State<Self::W>, _p: &Self::Point) -> (usize, bool) {
+        (0, false)
+    }
+}
+
+/// A finished run: the samples in time order (two at the same time where a
+/// shift, the end of the clutch slip or the engaging of a gear changes the
+/// driveline), the shifts, why it ended and the highest acceleration.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Trajectory<M: Dynamics> {
+    /// Never empty; the first is the start, the last the end.
+    pub samples: Vec<M::Sample>,
+    /// The up-shifts, at the instant each starts.
+    pub shifts: Vec<ShiftEvent>,
+    /// Why the run ended.
+    pub outcome: Outcome,
+    /// Highest acceleration outside shifts, m/s² (see [`Trajectory::max_accel`]).
+    pub max_accel: f64,
+    /// The mode of the interval starting at each sample.
+    modes: Vec<Mode>,
+    pub(crate) model: M,
+}
+
+/// What happens at a state.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Action {
+    End(Outcome),
+    Shift {
+        to: usize,
+        reason: ShiftReason,
+    },
+    Engage(usize),
+    /// The clutch stops slipping: first gear driven.
+    Lock,
+}
+
+/// One run in progress.
+struct Sim<'a, M: Dynamics> {
+    model: &'a M,
+    opts: &'a AccelOptions,
+    dt: f64,
+    shift_time: f64,
+}
+
+impl<M: Dynamics> Sim<'_, M> {
+    /// The event that fires at state `s` (where the model gave `p`), if any,
+    /// highest priority first.
+    fn condition(&self, mode: Mode, s: &State<M::W>, p: &M::Point) -> Option<Action> {
+        let o = self.opts;
+        let m = self.model;
+        if o.to.is_some_and(|to| s.v >= to) {
+            return Some(Action::End(Outcome::ReachedSpeed));
+        }
+        if o.distance_limit.is_some_and(|d| s.x >= d) {
+            return Some(Action::End(Outcome::DistanceLimit));
+        }
+        if o.time_limit.is_some_and(|t| s.t >= t) {
+            return Some(Action::End(Outcome::TimeLimit));
+        }
+        if s.t >= MAX_TIME {
+            return Some(Action::End(Outcome::TimeCap));
+        }
+        match mode {
+            Mode::Shift { to, until } => {
+                if s.v <= 0.0 {
+                    Some(Action::End(Outcome::Stalled))
+                } else if s.t >= until {
+                    Some(Action::Engage(to))
+                } else {
+                    None
+                }
+            }
+            Mode::Launch => m.launch_ends(s, p).then_some(Action::Lock),
+            Mode::Drive(g) => {
+                let veh = m.vehicle();
+                let next = g + 1;
+                let vq = m.engine_side_speed(s, p);
+                let may_shift = o.hold_gear.is_none() && veh.gear_runs(next, vq);
+                if m.at_rev_limit(g, s, p) {
+                    return Some(if may_shift {
+                        Action::Shift {
+                            to: next,
+                            reason: ShiftReason::RevLimit,
+                        }
+                    } else {
+                        Action::End(Outcome::RevLimit)
+                    });
+                }
+                if may_shift
+                    && o.shift == Shift::Optimal
+                    && m.may_shift_optimally(p)
+                    && veh.gear_state(next, vq, m.road()).accel > m.rule_accel(g, vq, p)
+                {
+                    return Some(Action::Shift {
+                        to: next,
+                        reason: ShiftReason::Optimal,
+                    });
+                }
+                m.at_top_speed(p).then_some(Action::End(Outcome::TopSpeed))
+            }
+        }
+    }
+
+    /// A step of the model, never to a negative speed.
+    fn step(&self, mode: Mode, s: &State<M::W>, p: &M::Point, h: f64) -> (State<M::W>, M::Point) {
+        let mut next = self.model.step(mode, s, p, h);
+        next.v = next.v.max(0.0);
+        let q = self.model.eval(mode, &next);
+        (next, q)
+    }
+
+    /// Advance from `s0` by at most `h`, stopping just past the first event
+    /// inside the step. `land` is the exact time the full step is meant to
+    /// reach.
+    fn advance(
+        &self,
+        mode: Mode,
+        s0: &State<M::W>,
+        p0: &M::Point,
+        h: f64,
+        land: Option<f64>,
+    ) -> (State<M::W>, M::Point) {
+        let side0 = self.model.side(mode, s0, p0);
+        let fires = |s: &State<M::W>, p: &M::Point| {
+            self.condition(mode, s, p).is_some() || self.model.side(mode, s, p) != side0
+        };
+        let (full, p_full) = self.step(mode, s0, p0, h);
+        let fired = fires(&full, &p_full);
+        let landed = State {
+            t: land.unwrap_or(full.t),
+            ..full
+        };
+        if !fired {
+            return (landed, p_full);
+        }
+        first_event(|f| self.step(mode, s0, p0, f * h), fires, (landed, p_full))
+    }
+
+    fn run(
+        self,
+        mode0: Mode,
+        s0: State<M::W>,
+    ) -> (Vec<M::Sample>, Vec<Mode>, Vec<ShiftEvent>, Outcome) {
+        let m = self.model;
+        let mut mode = mode0;
+        let mut s = s0;
+        let mut p = m.eval(mode, &s);
+        let mut samples = vec![m.sample(mode, &s, &p)];
+        let mut modes = vec![mode];
+        let mut shifts: Vec<ShiftEvent> = Vec::new();
+        // Every step advances time or changes mode (up-shifts only, so at
+        // most a few per gear); this bound is a guard, never the normal end.
+        let max_iterations = (MAX_TIME / self.dt) as usize * 4 + 10_000;
+        let mut outcome = Outcome::TimeCap;
+        for _ in 0..max_iterations {
+            if let Some(action) = self.condition(mode, &s, &p) {
+                match action {
+                    Action::End(o) => {
+                        outcome = o;
+                        break;
+                    }
+                    Action::Lock => mode = Mode::Drive(0),
+                    Action::Shift { to, reason } => {
+                        shifts.push(ShiftEvent {
+                            from_gear: mode.gear(),
+                            to_gear: to,
+                            speed: s.v,
+                            time: s.t,
+                            engine_rpm: m.engine_rpm(&p),
+                            reason,
+                        });
+                        mode = if self.shift_time > 0.0 {
+                            Mode::Shift {
+                                to,
+                                until: s.t + self.shift_time,
+                            }
+                        } else {
+                            Mode::Drive(to)
+                        };
+                    }
+                    Action::Engage(to) => {
+                        // Coasting downhill through a long shift can carry the
+                        // speed past the new gear's rev limit: engage the first
+                        // higher gear that runs (up-shifts only, as elsewhere).
+                        let veh = m.vehicle();
+                        let vq = m.engine_side_speed(&s, &p);
+                        let Some(g) =
+                            (to..veh.transmission.gears()).find(|&g| veh.gear_runs(g, vq))
+                        else {
+                            outcome = Outcome::Stalled;
+                            break;
+                        };
+                        if let Some(last) = shifts.last_mut() {
+                            last.to_gear = g;
+                        }
+                        mode = Mode::Drive(g);
+                    }
+                }
+                p = m.eval(mode, &s);
+                samples.push(m.sample(mode, &s, &p));
+                modes.push(mode);
+                continue;
+            }
+            let mut boundary = MAX_TIME;
+            if let Some(t) = self.opts.time_limit {
+                boundary = boundary.min(t);
+            }
+            if let Mode::Shift { until, .. } = mode {
+                boundary = boundary.min(until);
+            }
+            let (h, land) = if boundary - s.t <= self.dt {
+                (boundary - s.t, Some(boundary))
+            } else {
+                (self.dt, None)
+            };
+            (s, p) = self.advance(mode, &s, &p, h, land);
+            samples.push(m.sample(mode, &s, &p));
+            modes.push(mode);
+        }
+        (samples, modes, shifts, outcome)
+    }
+}
+
+/// Runs `model` from `s0` in `mode0` with the options `opts` and the fixed
+/// step `dt` (the model's), the shift time from the vehicle's transmission.
+pub fn run<M: Dynamics>(
+    model: M,
+    opts: &AccelOptions,
+    dt: f64,
+    mode0: Mode,
+    s0: State<M::W>,
+) -> Trajectory<M> {
+    let shift_time = model.vehicle().transmission.shift_time.max(0.0);
+    let sim = Sim {
+        model: &model,
+        opts,
+        dt,
+        shift_time,
+    };
+    let (samples, modes, shifts, outcome) = sim.run(mode0, s0);
+    let mut run = Trajectory {
+        samples,
+        shifts,
+        outcome,
+        max_accel: 0.0,
+        modes,
+        model,
+    };
+    run.max_accel = run.peak();
+    run
+}
+
+/// The integrated state at time `t` between samples `a` and `b`.
+fn interpolate<M: Dynamics>(a: &M::Sample, b: &M::Sample, t: f64) -> State<M::W> {
+    let (pa, pb) = (a.base(), b.base());
+    let h = pb.time - pa.time;
+    let s = if h > 0.0 {
+        ((t - pa.time) / h).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    let ((wa, da), (wb, db)) = (M::w_of(a), M::w_of(b));
+    let mut w = M::W::default();
+    for (k, wk) in w.as_mut().iter_mut().enumerate() {
+        *wk = hermite(
+            wa.as_ref()[k],
+            da.as_ref()[k],
+            wb.as_ref()[k],
+            db.as_ref()[k],
+            h,
+            s,
+        );
+    }
+    State {
+        t,
+        x: hermite(pa.distance, pa.speed, pb.distance, pb.speed, h, s),
+        v: hermite(pa.speed, pa.accel, pb.speed, pb.accel, h, s).max(0.0),
+        w,
+    }
+}
+
+/// The integrated state a sample records.
+fn state_of<M: Dynamics>(s: &M::Sample) -> State<M::W> {
+    let b = s.base();
+    State {
+        t: b.time,
+        x: b.distance,
+        v: b.speed,
+        w: M::w_of(s).0,
+    }
+}
+
+impl<M: Dynamics> Trajectory<M> {
+    /// The first sample (the start).
+    pub fn start(&self) -> &M::Sample {
+        &self.samples[0]
+    }
+    /// The last sample (the end of the run).
+    pub fn end(&self) -> &M::Sample {
+        &self.samples[self.samples.len() - 1]
+    }
+    /// Duration of the run, s.
+    pub fn duration(&self) -> f64 {
+        self.end().base().time
+    }
+
+    /// The state in the interval starting at sample `i`, at time `t`.
+    fn state_in(&self, i: usize, t: f64) -> M::Sample {
+        let s = interpolate::<M>(&self.samples[i], &self.samples[i + 1], t);
+        let mode = self.modes[i];
+        let p = self.model.eval(mode, &s);
+        self.model.sample(mode, &s, &p)
+    }
+
+    /// The state at time `t` (s), `None` outside `[0, duration]`. At the
+    /// instant of a change of the driveline, the state after it.
+    pub fn at_time(&self, t: f64) -> Option<M::Sample> {
+        // First sample later than t; the one before it is the last at or
+        // before t (after a change when two share the time).
+        let p = self.samples.partition_point(|s| s.base().time <= t);
+        if p == 0 {
+            return None;
+        }
+        let prev = &self.samples[p - 1];
+        if prev.base().time == t {
+            return Some(*prev);
+        }
+        if p == self.samples.len() {
+            return None;
+        }
+        Some(self.state_in(p - 1, t))
+    }
+
+    /// The run at `t = 0, every, 2·every, …` up to its end, each row stamped
+    /// with its exact time (a last time within a rounding error of the end
+    /// gives the end state).
+    pub fn resample(&self, every: f64) -> Result<Vec<M::Sample>, AccelError> {
+        let end = self.duration();
+        let n = end / every;
+        if !(every > 0.0 && every.is_finite() && n < MAX_ROWS as f64) {
+            return Err(AccelError::InvalidOption {
+                name: "every",
+                value: every,
+                expected: "an output interval above 0 giving at most a million rows",
+            });
+        }
+        let rows = (n + 1e-9).floor() as usize + 1;
+        Ok((0..rows)
+            .map(|k| {
+                let t = k as f64 * every;
+                let mut row = self.at_time(t.min(end)).unwrap_or(*self.end());
+                row.base_mut().time = t;
+                row
+            })
+            .collect())
+    }
+
+    /// Time and distance at which the run first reaches each speed (m/s).
+    /// A mark below the start speed was never crossed (`None`); the start
+    /// speed itself is reached at `t = 0`.
+    pub fn time_to_speed(&self, marks: &[f64]) -> Vec<SpeedMark> {
+        marks
+            .iter()
+            .map(|&mark| {
+                let hit = self
+                    .crossing(mark, |s| s.v)
+                    .map(|(i, t)| (t, self.state_at_crossing(i, t).base().distance));
+                SpeedMark {
+                    speed: mark,
+                    time: hit.map(|h| h.0),
+                    distance: hit.map(|h| h.1),
+                }
+            })
+            .collect()
+    }
+
+    /// Time and speed at which the run first covers each distance (m).
+    pub fn time_to_distance(&self, marks: &[f64]) -> Vec<DistanceMark> {
+        marks
+            .iter()
+            .map(|&mark| {
+                let hit = self
+                    .crossing(mark, |s| s.x)
+                    .map(|(i, t)| (t, self.state_at_crossing(i, t).base().speed));
+                DistanceMark {
+                    distance: mark,
+                    time: hit.map(|h| h.0),
+                    speed: hit.map(|h| h.1),
+                }
+            })
+            .collect()
+    }
+
+    fn state_at_crossing(&self, i: usize, t: f64) -> M::Sample {
+        if i + 1 < self.samples.len() && self.samples[i].base().time < t {
+            self.state_in(i, t)
+        } else {
+            self.samples[i]
+        }
+    }
+
+    /// First time the quantity `q` of the interpolated state reaches `mark`:
+    /// `(interval start, time)`, located by bisection on the interpolant.
+    fn crossing(&self, mark: f64, q: impl Fn(&State<M::W>) -> f64) -> Option<(usize, f64)> {
+        if !mark.is_finite() {
+            return None;
+        }
+        let at = |s: &M::Sample| q(&state_of::<M>(s));
+        let j = self.samples.iter().position(|s| at(s) >= mark)?;
+        if j == 0 {
+            return (at(&self.samples[0]) == mark).then_some((0, 0.0));
+        }
+        let (a, b) = (&self.samples[j - 1], &self.samples[j]);
+        let (ta, tb) = (a.base().time, b.base().time);
+        let t = if at(b) == mark || ta >= tb {
+            tb
+        } else {
+            bisect(|t| q(&interpolate::<M>(a, b, t)) - mark, ta, tb)
+        };
+        Some((j - 1, t))
+    }
+
+    /// Highest acceleration outside shifts, the one rule of every model: the
+    /// best sample (the first sample if every one is in a shift). Not
+    /// refined between samples: every corner of the right-hand side is an
+    /// event and so a sample, and in a stiff transient (the slip model's
+    /// start) the state between samples is no state the model has
+    /// (docs/model.md §11 "Output").
+    fn peak(&self) -> f64 {
+        self.samples
+            .iter()
+            .map(|x| x.base())
+            .filter(|b| b.phase != Phase::Shift)
+            .map(|b| b.accel)
+            .reduce(f64::max)
+            .unwrap_or(self.samples[0].base().accel)
+    }
+}
