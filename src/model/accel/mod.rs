@@ -666,4 +666,19 @@ impl Dynamics for QuasiStatic {
             Mode::Shift { .. } => (0, false),
         }
     }
+    fn corner(&self, mode: Mode, s0: &State<[f64; 0]>, s1: &State<[f64; 0]>) -> Option<f64> {
+        if let Mode::Shift { .. } = mode {
+            return None;
+        }
+        let b = &self.breakpoints[mode.gear()];
+        let (c0, c1) = (
+            b.partition_point(|&x| x < s0.v),
+            b.partition_point(|&x| x < s1.v),
+        );
+        match c1.cmp(&c0) {
+            std::cmp::Ordering::Greater => Some(b[c0]),
+            std::cmp::Ordering::Less => Some(b[c0 - 1]),
+            std::cmp::Ordering::Equal => None,
+        }
+    }
 }

@@ -154,6 +154,98 @@ pub fn first_event<S: Clone, P: Clone>(
     best
 }
 
+/// The grid of step fractions [`first_event`] resolves: 2⁻⁶⁰.
+const EVENT_GRID: f64 = 1.0 / (1u64 << EVENT_HALVINGS) as f64;
+
+/// [`first_event`] guided by a smooth indicator `phi` of the step's state
+/// whose root is the event (`phi0` its value at the step's start), e.g. the
+/// speed minus that of a corner of the torque curve. A few secant trials
+/// on `phi` bracket the event to a few units in the last place, and
+/// bisection finishes on the same grid of fractions as [`first_event`]:
+/// where `fires` changes once inside the step the two return the same
+/// state, in a dozen trials instead of sixty. Where something else fires
+/// first the bisection still finds it.
+pub fn first_event_guided<S: Clone, P: Clone>(
+    step: impl Fn(f64) -> (S, P),
+    fires: impl Fn(&S, &P) -> bool,
+    full: (S, P),
+    phi: impl Fn(&S) -> f64,
+    phi0: f64,
+) -> (S, P) {
+    // Down to the grid; every fraction tried is on it, as in the bisection.
+    let snap = |x: f64| (x / EVENT_GRID).floor() * EVENT_GRID;
+    let ulps = |x: f64| (4.0 * x * f64::EPSILON).max(EVENT_GRID);
+    let (mut lo, mut hi) = (0.0f64, 1.0f64);
+    let (mut f0, mut y0) = (0.0, phi0);
+    let (mut f1, mut y1) = (1.0, phi(&full.0));
+    let mut best = full;
+    let mut last_fired = true;
+    for _ in 0..8 {
+        if y1 == y0 || !(y0.is_finite() && y1.is_finite()) {
+            break;
+        }
+        let f = snap(f1 - y1 * (f1 - f0) / (y1 - y0));
+        if !(f > lo && f < hi) {
+            break;
+        }
+        let trial = step(f);
+        let y = phi(&trial.0);
+        last_fired = fires(&trial.0, &trial.1);
+        if last_fired {
+            hi = f;
+            best = trial;
+        } else {
+            lo = f;
+        }
+        (f0, y0, f1, y1) = (f1, y1, f, y);
+        if hi - lo <= ulps(hi) {
+            break;
+        }
+    }
+    // The secant approaches from one side: close the other a few units in
+    // the last place away.
+    // The secant approaches from one side: close the other by steps of a
+    // few units in the last place, growing fourfold.
+    let mut d = ulps(hi);
+    for _ in 0..8 {
+        if hi - lo <= d {
+            break;
+        }
+        let f = snap(if last_fired { hi - d } else { lo + d });
+        if !(f > lo && f < hi) {
+            break;
+        }
+        let trial = step(f);
+        if fires(&trial.0, &trial.1) {
+            hi = f;
+            best = trial;
+            if !last_fired {
+                break;
+            }
+        } else {
+            lo = f;
+            if last_fired {
+                break;
+            }
+        }
+        d *= 4.0;
+    }
+    for _ in 0..2 * EVENT_HALVINGS {
+        let mid = snap(0.5 * (lo + hi));
+        if mid <= lo || mid >= hi {
+            break;
+        }
+        let trial = step(mid);
+        if fires(&trial.0, &trial.1) {
+            hi = mid;
+            best = trial;
+        } else {
+            lo = mid;
+        }
+    }
+    best
+}
+
 /// Cubic Hermite interpolation on `s ∈ [0, 1]` of an interval of length
 /// `h` with values `y0`, `y1` and derivatives `d0`, `d1` at its ends.
 pub fn hermite(y0: f64, d0: f64, y1: f64, d1: f64, h: f64, s: f64) -> f64 {
@@ -289,5 +381,34 @@ mod tests {
         let xs: Vec<f64> = (0..=10_000).map(|k| k as f64 * 0.5).collect();
         let ys: Vec<f64> = xs.iter().map(|x| 2.0 * x).collect();
         assert!((linear(&xs, &ys, 1234.56).unwrap() - 2469.12).abs() < 1e-9);
+    }
+
+    #[test]
+    fn guided_event_location_returns_what_the_bisection_returns_in_fewer_trials() {
+        // A smooth, curved path x(f) = 0.3 + 2 f + f² crossing corners; the
+        // guided search lands on the same grid point as the plain bisection.
+        use std::cell::Cell;
+        let x = |f: f64| 0.3 + 2.0 * f + f * f;
+        for corner in [0.31, 0.9, 1.7, 2.2999, 3.0 - 1e-9] {
+            let n = Cell::new(0);
+            let step = |f: f64| {
+                n.set(n.get() + 1);
+                (x(f), ())
+            };
+            let fires = |s: &f64, _: &()| *s > corner;
+            let plain = first_event(step, fires, (x(1.0), ()));
+            let plain_trials = n.replace(0);
+            let guided =
+                first_event_guided(step, fires, (x(1.0), ()), |s| s - corner, 0.3 - corner);
+            assert_eq!(plain.0.to_bits(), guided.0.to_bits(), "{corner}");
+            assert!(n.get() < plain_trials / 2, "{corner}: {} trials", n.get());
+        }
+        // Something else fires first (x > 1): the bisection inside still finds it.
+        let fires = |s: &f64, _: &()| *s > 1.0 || *s > 2.0;
+        let step = |f: f64| (x(f), ());
+        let plain = first_event(step, fires, (x(1.0), ()));
+        let guided = first_event_guided(step, fires, (x(1.0), ()), |s| s - 2.0, 0.3 - 2.0);
+        assert_eq!(plain.0.to_bits(), guided.0.to_bits());
+        assert!((plain.0 - 1.0).abs() < 1e-14);
     }
 }

@@ -26,7 +26,7 @@ use super::accel::{
     AccelError, AccelOptions, AccelSample, DistanceMark, Outcome, Phase, Shift, ShiftEvent,
     ShiftReason, SpeedMark, MAX_ROWS, MAX_TIME,
 };
-use super::numeric::{bisect, first_event, hermite};
+use super::numeric::{bisect, first_event, first_event_guided, hermite};
 use super::road::Road;
 use super::vehicle::Vehicle;
 
@@ -144,6 +144,12 @@ pub trait Dynamics: Sized {
     /// default has one piece.
     fn side(&self, _mode: Mode, _s: &State<Self::W>, _p: &Self::Point) -> (usize, bool) {
         (0, false)
+    }
+    /// The speed of the first corner of the right-hand side the step from
+    /// `s0` to `s1` crosses, if it crosses one: the event locator then homes
+    /// in on it (see [`first_event_guided`]). The default knows none.
+    fn corner(&self, _mode: Mode, _s0: &State<Self::W>, _s1: &State<Self::W>) -> Option<f64> {
+        None
     }
 }
 
@@ -277,7 +283,11 @@ impl<M: Dynamics> Sim<'_, M> {
         if !fired {
             return (landed, p_full);
         }
-        first_event(|f| self.step(mode, s0, p0, f * h), fires, (landed, p_full))
+        let trial = |f: f64| self.step(mode, s0, p0, f * h);
+        match self.model.corner(mode, s0, &full) {
+            Some(b) => first_event_guided(trial, fires, (landed, p_full), |s| s.v - b, s0.v - b),
+            None => first_event(trial, fires, (landed, p_full)),
+        }
     }
 
     fn run(
