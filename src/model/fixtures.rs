@@ -26,10 +26,10 @@ pub fn generic_car() -> Vehicle {
             magic_formula: None,
         },
         power: PowerUnit::Engine(Engine {
-            curve: TorqueCurve {
-                rpm: vec![1000.0, 2000.0, 3500.0, 5000.0, 6000.0],
-                torque: vec![110.0, 140.0, 160.0, 150.0, 132.0],
-            },
+            curve: TorqueCurve::new(
+                vec![1000.0, 2000.0, 3500.0, 5000.0, 6000.0],
+                vec![110.0, 140.0, 160.0, 150.0, 132.0],
+            ),
             idle_speed: 1000.0,
             max_speed: 6000.0,
             launch_speed: 3500.0,

@@ -2,6 +2,7 @@
 
 use super::vehicle::Vehicle;
 use std::f64::consts::PI;
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 /// Full-load torque against speed, interpolated linearly between points.
 #[derive(Debug, Clone, PartialEq)]
@@ -10,12 +11,40 @@ pub struct TorqueCurve {
     pub rpm: Vec<f64>,
     /// Torque, N·m, one per speed point.
     pub torque: Vec<f64>,
+    /// The segment of the last lookup (a hint: it changes only the cost).
+    hint: SegmentHint,
+}
+
+/// The segment a curve lookup found last; any value gives the same result.
+#[derive(Debug, Default)]
+struct SegmentHint(AtomicUsize);
+
+impl Clone for SegmentHint {
+    fn clone(&self) -> Self {
+        SegmentHint(AtomicUsize::new(self.0.load(Ordering::Relaxed)))
+    }
+}
+
+/// Curves are equal by their points; the hint is no part of the value.
+impl PartialEq for SegmentHint {
+    fn eq(&self, _: &Self) -> bool {
+        true
+    }
 }
 
 impl TorqueCurve {
+    /// The curve through the points `(rpm[i], torque[i])`, rpm strictly
+    /// increasing.
+    pub fn new(rpm: Vec<f64>, torque: Vec<f64>) -> TorqueCurve {
+        TorqueCurve {
+            rpm,
+            torque,
+            hint: SegmentHint::default(),
+        }
+    }
     /// Linear interpolation; `None` outside `[first, last]` rpm.
     pub fn at(&self, rpm: f64) -> Option<f64> {
-        super::numeric::linear(&self.rpm, &self.torque, rpm)
+        super::numeric::linear_with_hint(&self.rpm, &self.torque, rpm, &self.hint.0)
     }
     /// Speed of the highest torque point, rpm (the first one on a plateau).
     pub fn peak_torque_rpm(&self) -> f64 {

@@ -79,10 +79,10 @@ pub(crate) fn torque_curve(
     if points.iter().all(|p| p.torque == 0.0) {
         return Err(ctx.invalid(path, "expected some positive torque, found only zeros"));
     }
-    Ok(TorqueCurve {
-        rpm: points.iter().map(|p| p.rpm).collect(),
-        torque: points.iter().map(|p| p.torque * torque_factor).collect(),
-    })
+    Ok(TorqueCurve::new(
+        points.iter().map(|p| p.rpm).collect(),
+        points.iter().map(|p| p.torque * torque_factor).collect(),
+    ))
 }
 
 fn number(v: &Value) -> Option<f64> {

@@ -5,6 +5,8 @@
 //! a step ([`first_event`]) and interpolation ([`hermite`], [`linear`]).
 //! Pure functions of f64, no physics.
 
+use std::sync::atomic::{AtomicUsize, Ordering};
+
 /// Root of `f` in `[lo, hi]` by bisection, where `f(lo)` and `f(hi)` have
 /// opposite signs (or one is zero). 80 halvings reach the f64 resolution of
 /// any bracket the physics uses.
@@ -261,12 +263,28 @@ pub fn hermite(y0: f64, d0: f64, y1: f64, d1: f64, h: f64, s: f64) -> f64 {
 /// increasing) at `x`; `None` outside `[xs[0], xs[last]]` or for a table of
 /// fewer than two points. The segment is found by binary search.
 pub fn linear(xs: &[f64], ys: &[f64], x: f64) -> Option<f64> {
+    linear_with_hint(xs, ys, x, &AtomicUsize::new(0))
+}
+
+/// [`linear`], trying first the segment of the previous lookup (`hint`)
+/// and the one after it: a run evaluates a curve at nearby points again and
+/// again. The hint changes only the cost, never the result.
+pub fn linear_with_hint(xs: &[f64], ys: &[f64], x: f64, hint: &AtomicUsize) -> Option<f64> {
     let n = xs.len();
     if n < 2 || !(x >= xs[0] && x <= xs[n - 1]) {
         return None;
     }
-    // The first point above `x` (the last one at the table's end).
-    let k = xs.partition_point(|&p| p <= x).clamp(1, n - 1);
+    // The index of the first point above `x`, or the last one at the end.
+    let holds = |k: usize| k >= 1 && k < n && xs[k - 1] <= x && (x < xs[k] || k == n - 1);
+    let h = hint.load(Ordering::Relaxed);
+    let k = if holds(h) {
+        h
+    } else if holds(h + 1) {
+        h + 1
+    } else {
+        xs.partition_point(|&p| p <= x).clamp(1, n - 1)
+    };
+    hint.store(k, Ordering::Relaxed);
     let (x0, x1) = (xs[k - 1], xs[k]);
     let (y0, y1) = (ys[k - 1], ys[k]);
     Some(y0 + (y1 - y0) * (x - x0) / (x1 - x0))
@@ -381,6 +399,22 @@ mod tests {
         let xs: Vec<f64> = (0..=10_000).map(|k| k as f64 * 0.5).collect();
         let ys: Vec<f64> = xs.iter().map(|x| 2.0 * x).collect();
         assert!((linear(&xs, &ys, 1234.56).unwrap() - 2469.12).abs() < 1e-9);
+        // Whatever the hint, the same value as the binary search, to the bit.
+        let hint = AtomicUsize::new(0);
+        for (k, x) in [
+            0.0, 0.25, 0.5, 0.75, 1234.56, 1234.6, 4999.9, 5000.0, 3.0, 3.2, 2.9,
+        ]
+        .into_iter()
+        .enumerate()
+        {
+            let stale = AtomicUsize::new(k * 997);
+            let expect = 2.0 * x;
+            for h in [&hint, &stale] {
+                let y = linear_with_hint(&xs, &ys, x, h).unwrap();
+                assert_eq!(y.to_bits(), linear(&xs, &ys, x).unwrap().to_bits(), "{x}");
+                assert!((y - expect).abs() < 1e-9, "{x}");
+            }
+        }
     }
 
     #[test]
