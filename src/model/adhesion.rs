@@ -1,5 +1,5 @@
 //! The adhesion limit of the driven axles, solved together with the load
-//! transfer that the tractive force itself causes (SPEC §4.5).
+//! transfer that the tractive force itself causes (docs/model.md §5).
 
 use super::road::Road;
 use super::vehicle::{Drive, Vehicle};

@@ -1,4 +1,4 @@
-//! Dynamic axle loads of the two-axle rigid body (SPEC §4.4).
+//! Dynamic axle loads of the two-axle rigid body (docs/model.md §4).
 
 use super::road::Road;
 use super::vehicle::Vehicle;

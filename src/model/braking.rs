@@ -1,4 +1,4 @@
-//! Braking (SPEC §4.8, after Mannering, Kilareski and Washburn, *Principles
+//! Braking (docs/model.md §9, after Mannering, Kilareski and Washburn, *Principles
 //! of Highway Engineering and Traffic Analysis*, ch. 2): the lock-up point of
 //! a fixed brake-force distribution, the braking efficiency it implies, and
 //! braking and stopping distances integrated exactly over speed.
@@ -88,7 +88,7 @@ pub struct BrakeOptions {
 }
 
 impl Default for BrakeOptions {
-    /// 100 km/h to standstill, 1 s reaction, no build-up (SPEC §3 `brake`).
+    /// 100 km/h to standstill, 1 s reaction, no build-up (docs/model.md §9).
     fn default() -> Self {
         BrakeOptions {
             from: 100.0 / 3.6,
@@ -101,7 +101,7 @@ impl Default for BrakeOptions {
 }
 
 /// The brake-force distribution at the point of impending lock-up (drag
-/// neglected, SPEC §4.8).
+/// neglected, docs/model.md §9).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LockUpAnalysis {
     /// Ideal front share `(l_r + h (μ + f)) / L` of the brake force.
@@ -133,7 +133,7 @@ pub struct BrakeResult {
     /// η_b used in the distance integral (the override if one was given).
     pub braking_efficiency: f64,
     /// Dynamic axle loads at the most brake force without lock-up, N: the
-    /// lock-up analysis's (SPEC §4.8: drag neglected, translational mass),
+    /// lock-up analysis's (docs/model.md §9: drag neglected, translational mass),
     /// so that the locking axle's brake force is exactly μ times its load.
     pub front_load: f64,
     pub rear_load: f64,
@@ -374,7 +374,7 @@ impl<'a> FullBraking<'a> {
 }
 
 impl Vehicle {
-    /// The lock-up analysis of SPEC §4.8 at speed `v` (m/s; it sets the
+    /// The lock-up analysis of docs/model.md §9 at speed `v` (m/s; it sets the
     /// rolling coefficient `f`, as Mannering evaluates `f_rl` at the
     /// initial speed), for the vehicle's brake distribution on `road`.
     ///
@@ -439,7 +439,7 @@ impl Vehicle {
         })
     }
 
-    /// A stop on `road` (SPEC §3 `brake`, §4.8): lock-up analysis at
+    /// A stop on `road` (docs/model.md §9): lock-up analysis at
     /// `opts.from`, then reaction (`v_from t_r`), build-up (see
     /// `build_up_time`) and full braking integrated exactly over speed,
     /// `ds = γ_b m v dv / D(v)`, `dt = γ_b m dv / D(v)`.

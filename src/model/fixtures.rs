@@ -1,11 +1,11 @@
 //! Vehicles built in code, for tests and benchmarks of the core. They are the
-//! SPEC §2 example file, so a test's hand calculation can be checked against
-//! the numbers printed there.
+//! bundled example files (`vperf examples`), so a test's hand calculation can
+//! be checked against the numbers printed there.
 
 use super::powertrain::{Engine, Motor, MotorMap, PowerUnit, TorqueCurve};
 use super::vehicle::*;
 
-/// The SPEC §2 example: the seed lecture's generic car (1400 kg, c_W 0.30,
+/// The bundled `generic-car`: the lecture's generic car (1400 kg, c_W 0.30,
 /// A 2.8 m², gears 3.30/1.99/1.36/1.00/0.79, final drive 3.85), RWD,
 /// 195/65R15 (r = 0.1905 + 0.12675 = 0.31725 m), f = 0.012.
 pub fn generic_car() -> Vehicle {

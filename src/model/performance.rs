@@ -1,4 +1,4 @@
-//! Top speed and gradeability (SPEC §4.7).
+//! Top speed and gradeability (docs/model.md §6, §7).
 
 use super::adhesion::Limit;
 use super::numeric::{bisect, maximise};

@@ -1,4 +1,4 @@
-//! Engine or motor to wheel (SPEC §4.3) and the mass factor (SPEC §4.6).
+//! Engine or motor to wheel (docs/model.md §3) and the mass factor (docs/model.md §11).
 
 use super::vehicle::Vehicle;
 use std::f64::consts::PI;
@@ -204,7 +204,7 @@ impl Vehicle {
             .torque(rpm)
             .map(|t| self.wheel_force_from_torque(gear, t))
     }
-    /// Mass factor γ of `gear` (SPEC §4.6). `[inertia] mass_factor` if given.
+    /// Mass factor γ of `gear` (docs/model.md §11). `[inertia] mass_factor` if given.
     /// Engine: from the inertias `1 + (I_w + I_e (i_g i_f)² η) / (m r²)` when
     /// either is given, otherwise Mannering's empirical `1.04 + 0.0025 (i_g i_f)²`.
     /// Motor: from the inertias when the wheels' is given, otherwise `1.04`

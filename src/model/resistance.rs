@@ -1,4 +1,4 @@
-//! Driving resistances (SPEC §4.2).
+//! Driving resistances (docs/model.md §2).
 
 use super::road::Road;
 use super::vehicle::Vehicle;

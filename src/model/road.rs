@@ -1,4 +1,4 @@
-//! The road and the air the vehicle drives in (SPEC §4.1).
+//! The road and the air the vehicle drives in (docs/model.md §1).
 
 /// Operating conditions of one calculation.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -1,4 +1,4 @@
-//! Stopping sight distance (SPEC §3 `ssd`): the AASHTO method of *A Policy
+//! Stopping sight distance (docs/model.md §10): the AASHTO method of *A Policy
 //! on Geometric Design of Highways and Streets* (Green Book, 2001/2011),
 //! eq. 3-2 (level road, Table 3-1) and eq. 3-3 (grades, Table 3-2), and the
 //! same quantity from a vehicle's own braking capability.

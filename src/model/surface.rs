@@ -1,5 +1,5 @@
 //! Road surfaces: peak and locked-wheel adhesion and the longitudinal Magic
-//! Formula (SPEC §4.9).
+//! Formula (docs/model.md §8).
 
 /// Pacejka's Magic Formula `μ(κ) = D sin(C atan(Bκ − E(Bκ − atan Bκ)))`.
 #[derive(Debug, Clone, Copy, PartialEq)]

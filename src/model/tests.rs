@@ -1,4 +1,4 @@
-//! Hand calculations for the core on the generic car of SPEC §2
+//! Hand calculations for the core on the bundled generic car
 //! (`fixtures::generic_car`): m = 1400 kg, W = 13 734 N, L = 2.60 m,
 //! l_f = 1.17 m, l_r = 1.43 m, h = h_a = 0.55 m, f = 0.012, r = 0.31725 m,
 //! η = 0.90, i_f = 3.85, first gear 3.30 (overall 12.705).

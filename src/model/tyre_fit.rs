@@ -1,7 +1,7 @@
 //! Least-squares fit of the longitudinal Magic Formula
 //! `μ(κ) = D sin(C atan(Bκ − E(Bκ − atan Bκ)))` to measured `(κ, μ)` points.
 //!
-//! The Chalmers assignment (seed 003, Task 1b) tunes C, D and E by hand over
+//! The Chalmers assignment (Task 1b) tunes C, D and E by hand over
 //! nested loops, with B tied to the initial slope `BCD = dμ/dκ|₀`. Here the
 //! same four coefficients are found by Levenberg–Marquardt on the sum of
 //! squared residuals, started where the shape of the data puts them

@@ -143,7 +143,7 @@ impl Transmission {
     }
 }
 
-/// Rotating inertia, for the mass factor γ (SPEC §4.6).
+/// Rotating inertia, for the mass factor γ (docs/model.md §11).
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Inertia {
     /// A mass factor for all gears, overriding everything else.

@@ -1,4 +1,4 @@
-//! The full-throttle acceleration run (SPEC §3 `accel`, §4.6).
+//! The full-throttle acceleration run (docs/model.md §11).
 //!
 //! One governing equation, as in the course notes:
 //! `γ m a = min(F_e, F_max) − F_a − F_r − F_g`, with γ the mass factor of the
@@ -46,7 +46,7 @@ pub use inverse::{Elapsed, InverseAccelRow};
 pub use marks::{DistanceMark, SpeedMark};
 
 /// Default integration step, s. RK4 with every kink handled as an event is
-/// far inside the SPEC §4.6 convergence requirement at this step (time to
+/// far inside the convergence requirement of docs/model.md §11 at this step (time to
 /// 100 km/h changes by less than 1e-6 relative at a ten times finer step; see
 /// the tests), and the run stays a few thousand samples long.
 pub const DEFAULT_DT: f64 = 0.05;
@@ -55,21 +55,21 @@ pub const DEFAULT_DT: f64 = 0.05;
 pub const MIN_DT: f64 = 1e-4;
 pub const MAX_DT: f64 = 1.0;
 /// The run without an end speed stops when the acceleration falls below this
-/// (SPEC §3 `accel`: top speed reached), m/s².
+/// (docs/model.md §11 "End of the run": top speed reached), m/s².
 pub const MIN_ACCEL: f64 = 0.01;
 /// Guard on the simulated time, s: a run that is still going here ends with
 /// [`Outcome::TimeCap`] (also the upper bound of any `time_limit`).
 pub const MAX_TIME: f64 = 600.0;
-/// Default output interval of the time series, s (SPEC §3 `--every`).
+/// Default output interval of the time series, s (docs/model.md §11 "Output").
 pub const DEFAULT_EVERY: f64 = 0.1;
 /// Most rows [`AccelRun::resample`] produces.
 pub const MAX_ROWS: usize = 1_000_000;
 /// The quarter mile, m.
 pub const QUARTER_MILE: f64 = 402.336;
-/// SPEC §3 `time_to_distance` marks: 100 m, the quarter mile, 1000 m.
+/// The SI distance marks (docs/model.md §11 "Output"): 100 m, the quarter mile, 1000 m.
 pub const DEFAULT_DISTANCE_MARKS: [f64; 3] = [100.0, QUARTER_MILE, 1000.0];
 
-/// Up-shift strategy (SPEC §4.6).
+/// Up-shift strategy (docs/model.md §11).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Shift {
     /// Move up as soon as the next gear gives a higher acceleration, or at
@@ -399,7 +399,7 @@ impl Vehicle {
     /// intermediate stages; events stop the run at the range's end).
     pub(crate) fn gear_state(&self, gear: usize, v: f64, road: &Road) -> GearState {
         let (phase, rpm, torque) = match (&self.power, self.slip_end_speed()) {
-            // SPEC §4.6: the clutch slips with the engine at its launch speed
+            // docs/model.md §11 "The launch": the clutch slips with the engine at its launch speed
             // until first gear's engine speed reaches it.
             (PowerUnit::Engine(e), Some(v_slip)) if gear == 0 && v < v_slip => {
                 (Phase::Launch, e.launch_speed, self.power.launch_torque())
@@ -518,7 +518,7 @@ impl Vehicle {
         Ok(g0)
     }
 
-    /// Full-throttle run on `road` (SPEC §3 `accel`, §4.6). Starts at
+    /// Full-throttle run on `road` (docs/model.md §11). Starts at
     /// `opts.from` in the held gear or in the gear of highest acceleration
     /// at that speed (from rest: an engine's first gear with the clutch
     /// slipping; a motor from 0 rpm), shifts up by `opts.shift` (no shifts

@@ -351,7 +351,7 @@ fn motor_starts_from_zero_rpm_without_slip() {
 
 #[test]
 fn default_step_converges_within_spec_against_a_ten_times_finer_step() {
-    // SPEC §4.6: time to 100 km/h (and here the quarter mile) within 0.05 %
+    // docs/model.md §11 "Convergence": time to 100 km/h (and here the quarter mile) within 0.05 %
     // of the run at dt/10. With every corner an event, RK4 does far better.
     let mut shifting = generic_car();
     shifting.transmission.shift_time = 0.3;

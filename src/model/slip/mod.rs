@@ -1,11 +1,11 @@
-//! The two-axle tyre-slip model: the Chalmers assignment's Task 2 (seed 003)
+//! The two-axle tyre-slip model: the Chalmers assignment's Task 2
 //! as a second, higher-fidelity acceleration run beside the quasi-static one
 //! of [`super::accel`].
 //!
 //! State `(x, v, ω_f, ω_r)`: distance, chassis speed and one wheel per axle.
 //! At every state the slips `κ_i = (r ω_i − v) / max(r ω_i, v, ε)` give the
 //! tyre forces `F_xi = μ(κ_i) F_zi` of the Magic Formula; the chassis and the
-//! normal loads are solved together (SPEC §4.4 with `a = v̇`):
+//! normal loads are solved together (docs/model.md §4 with `a = v̇`):
 //!
 //! ```text
 //! m v̇  = F_xf + F_xr − F_a − W sin θ

@@ -188,7 +188,7 @@ fn free_rolling_vehicle_decelerates_by_the_rolling_offset_alone() {
     assert!((expected + 0.115_266).abs() < 2e-6, "{expected}");
     let measured = (at[2].v - at[1].v) / (at[2].t - at[1].t);
     assert!(rel(measured, expected) < 1e-4, "{measured} vs {expected}");
-    // The loads are SPEC §4.4 with that deceleration (axle_loads, an
+    // The loads are docs/model.md §4's with that deceleration (axle_loads, an
     // independent implementation), and add up to W.
     let e = model.eval(mode, at[2].v, at[2].w[0], at[2].w[1]);
     let loads = car.axle_loads(&road, 0.0, e.vdot);
@@ -387,7 +387,7 @@ fn wheel_modes_are_stiff_and_explicit_rk4_fails_where_sdirk_does_not() {
 
 #[test]
 fn converges_at_ten_times_the_resolution() {
-    // SPEC §4.6 asks 0.05 %; the wet 8° FWD run spins its wheels for 5 s.
+    // docs/model.md §11 asks 0.05 %; the wet 8° FWD run spins its wheels for 5 s.
     let car = generic_car();
     let tyre = mf("wet");
     let road = road_of(&tyre, deg(8.0));
@@ -476,7 +476,7 @@ fn without_wheel_spin_matches_the_quasi_static_run_within_two_percent() {
 fn with_wheel_spin_never_faster_than_the_quasi_static_bound() {
     // The bound: the quasi-static run with every tyre at the curve's peak
     // at every instant and no rotating inertia to pay (γ = 1, the
-    // tyre-limited acceleration of SPEC §4.6's note). The quasi-static
+    // tyre-limited acceleration of docs/model.md §11's note). The quasi-static
     // adhesion limit bounds the tractive force *including* the driven
     // axle's rolling resistance (F ≤ μ W_r with m a = F − f W − …), while
     // the slip model's μ(κ) F_z is the ground force net of it (the rolling
