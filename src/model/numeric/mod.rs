@@ -141,23 +141,54 @@ pub fn first_event<S: Clone, P: Clone>(
     fires: impl Fn(&S, &P) -> bool,
     full: (S, P),
 ) -> (S, P) {
-    let (mut lo, mut hi) = (0.0f64, 1.0f64);
-    let mut best = full;
+    let mut b = Bracket::new(full);
     for _ in 0..EVENT_HALVINGS {
-        let mid = 0.5 * (lo + hi);
-        let trial = step(mid);
-        if fires(&trial.0, &trial.1) {
-            hi = mid;
-            best = trial;
-        } else {
-            lo = mid;
-        }
+        b.try_at(0.5 * (b.lo + b.hi), &step, &fires, &|_| 0.0);
     }
-    best
+    b.best
 }
 
 /// The grid of step fractions [`first_event`] resolves: 2⁻⁶⁰.
 const EVENT_GRID: f64 = 1.0 / (1u64 << EVENT_HALVINGS) as f64;
+
+/// A bracket of step fractions: `lo` does not fire, `hi` does, its trial in
+/// `best` (the full step's at first).
+struct Bracket<S, P> {
+    lo: f64,
+    hi: f64,
+    best: (S, P),
+}
+
+impl<S, P> Bracket<S, P> {
+    fn new(full: (S, P)) -> Self {
+        Bracket {
+            lo: 0.0,
+            hi: 1.0,
+            best: full,
+        }
+    }
+
+    /// Tries the fraction `f` and narrows the bracket: whether it fired,
+    /// and `phi` of its state.
+    fn try_at(
+        &mut self,
+        f: f64,
+        step: &impl Fn(f64) -> (S, P),
+        fires: &impl Fn(&S, &P) -> bool,
+        phi: &impl Fn(&S) -> f64,
+    ) -> (bool, f64) {
+        let trial = step(f);
+        let y = phi(&trial.0);
+        let fired = fires(&trial.0, &trial.1);
+        if fired {
+            self.hi = f;
+            self.best = trial;
+        } else {
+            self.lo = f;
+        }
+        (fired, y)
+    }
+}
 
 /// [`first_event`] guided by a smooth indicator `phi` of the step's state
 /// whose root is the event (`phi0` its value at the step's start), e.g. the
@@ -177,75 +208,46 @@ pub fn first_event_guided<S: Clone, P: Clone>(
     // Down to the grid; every fraction tried is on it, as in the bisection.
     let snap = |x: f64| (x / EVENT_GRID).floor() * EVENT_GRID;
     let ulps = |x: f64| (4.0 * x * f64::EPSILON).max(EVENT_GRID);
-    let (mut lo, mut hi) = (0.0f64, 1.0f64);
     let (mut f0, mut y0) = (0.0, phi0);
     let (mut f1, mut y1) = (1.0, phi(&full.0));
-    let mut best = full;
+    let mut b = Bracket::new(full);
     let mut last_fired = true;
     for _ in 0..8 {
         if y1 == y0 || !(y0.is_finite() && y1.is_finite()) {
             break;
         }
         let f = snap(f1 - y1 * (f1 - f0) / (y1 - y0));
-        if !(f > lo && f < hi) {
+        if !(f > b.lo && f < b.hi) {
             break;
         }
-        let trial = step(f);
-        let y = phi(&trial.0);
-        last_fired = fires(&trial.0, &trial.1);
-        if last_fired {
-            hi = f;
-            best = trial;
-        } else {
-            lo = f;
-        }
+        let (fired, y) = b.try_at(f, &step, &fires, &phi);
+        last_fired = fired;
         (f0, y0, f1, y1) = (f1, y1, f, y);
-        if hi - lo <= ulps(hi) {
+        if b.hi - b.lo <= ulps(b.hi) {
             break;
         }
     }
-    // The secant approaches from one side: close the other a few units in
-    // the last place away.
     // The secant approaches from one side: close the other by steps of a
     // few units in the last place, growing fourfold.
-    let mut d = ulps(hi);
+    let mut d = ulps(b.hi);
     for _ in 0..8 {
-        if hi - lo <= d {
+        let f = snap(if last_fired { b.hi - d } else { b.lo + d });
+        if b.hi - b.lo <= d || !(f > b.lo && f < b.hi) {
             break;
         }
-        let f = snap(if last_fired { hi - d } else { lo + d });
-        if !(f > lo && f < hi) {
+        if b.try_at(f, &step, &fires, &|_| 0.0).0 != last_fired {
             break;
-        }
-        let trial = step(f);
-        if fires(&trial.0, &trial.1) {
-            hi = f;
-            best = trial;
-            if !last_fired {
-                break;
-            }
-        } else {
-            lo = f;
-            if last_fired {
-                break;
-            }
         }
         d *= 4.0;
     }
-    for _ in 0..2 * EVENT_HALVINGS {
-        let mid = snap(0.5 * (lo + hi));
-        if mid <= lo || mid >= hi {
-            break;
+    // Bisection on the grid to adjacent fractions.
+    loop {
+        let mid = snap(0.5 * (b.lo + b.hi));
+        if mid <= b.lo || mid >= b.hi {
+            break b.best;
         }
-        let trial = step(mid);
-        if fires(&trial.0, &trial.1) {
-            hi = mid;
-            best = trial;
-        } else {
-            lo = mid;
-        }
+        b.try_at(mid, &step, &fires, &|_| 0.0);
     }
-    best
 }
 
 /// Cubic Hermite interpolation on `s ∈ [0, 1]` of an interval of length
