@@ -14,6 +14,7 @@ pub enum Limit {
 }
 
 impl Limit {
+    /// The name the table and the JSON use.
     pub fn name(&self) -> &'static str {
         match self {
             Limit::Engine => "engine",
@@ -26,11 +27,14 @@ impl Limit {
 /// `F(θ) = p cos θ + q`, N (drag and `f` depend on speed only).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct AdhesionLine {
+    /// Coefficient of `cos θ`, N.
     pub p: f64,
+    /// Constant term, N.
     pub q: f64,
 }
 
 impl AdhesionLine {
+    /// The limit at `cos θ`, N.
     pub fn at(&self, cos_theta: f64) -> f64 {
         self.p * cos_theta + self.q
     }

@@ -6,7 +6,9 @@ use super::vehicle::Vehicle;
 /// Normal loads on the front and rear axle, N.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct AxleLoads {
+    /// Front axle load, N.
     pub front: f64,
+    /// Rear axle load, N.
     pub rear: f64,
 }
 

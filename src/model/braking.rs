@@ -23,7 +23,9 @@ use std::fmt;
 /// Which axle reaches the adhesion limit first as the brake pedal is pressed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum LockUp {
+    /// The front axle locks first.
     Front,
+    /// The rear axle locks first.
     Rear,
     /// Both together: the ideal distribution, or a fixed share within
     /// [`IDEAL_SHARE_TOLERANCE`] of it.
@@ -31,6 +33,7 @@ pub enum LockUp {
 }
 
 impl LockUp {
+    /// The name the JSON uses.
     pub fn name(&self) -> &'static str {
         match self {
             LockUp::Front => "front",
@@ -50,9 +53,17 @@ pub enum BrakeError {
     /// The retarding force `η_b μ W cos θ + F_a + F_r + W sin θ` is not
     /// positive at `speed` (m/s): a downhill steeper than the brakes can
     /// hold, so the vehicle never slows to that speed.
-    CannotStop { speed: f64 },
+    CannotStop {
+        /// m/s
+        speed: f64,
+    },
     /// A quantity that must be finite and in range is not.
-    Invalid { what: &'static str, value: f64 },
+    Invalid {
+        /// Which quantity.
+        what: &'static str,
+        /// Its value.
+        value: f64,
+    },
 }
 
 impl fmt::Display for BrakeError {
@@ -108,14 +119,17 @@ pub struct LockUpAnalysis {
     pub ideal_front_share: f64,
     /// Installed fixed front share φ, `None` for the ideal distribution.
     pub front_share: Option<f64>,
+    /// Which axle locks first as the brake force rises.
     pub locks_first: LockUp,
     /// Largest total brake force without lock-up, `F_b,max`, N.
     pub brake_force: f64,
     /// Front and rear brake force at that point, N.
     pub front_brake_force: f64,
+    /// Rear brake force at that point, N.
     pub rear_brake_force: f64,
     /// Dynamic axle loads at that point, N.
     pub front_load: f64,
+    /// Rear dynamic axle load at that point, N.
     pub rear_load: f64,
     /// Deceleration at that point, `(F_b,max + f W cos θ + W sin θ) / m`, m/s².
     pub decel: f64,
@@ -129,6 +143,7 @@ pub struct BrakeResult {
     /// Deceleration at the start of full braking, `D(v_from) / (γ_b m)`, m/s²,
     /// with `D(v) = η_b μ W cos θ + F_a(v) + F_r(v) + W sin θ`.
     pub max_decel: f64,
+    /// Which axle locks first as the brake force rises.
     pub locks_first: LockUp,
     /// η_b used in the distance integral (the override if one was given).
     pub braking_efficiency: f64,
@@ -136,7 +151,9 @@ pub struct BrakeResult {
     /// lock-up analysis's (docs/model.md §9: drag neglected, translational mass),
     /// so that the locking axle's brake force is exactly μ times its load.
     pub front_load: f64,
+    /// Rear dynamic axle load there, N.
     pub rear_load: f64,
+    /// Ideal front share of the brake force.
     pub ideal_front_share: f64,
     /// The full lock-up analysis behind `locks_first` and η_b.
     pub lock_up: LockUpAnalysis,
@@ -144,13 +161,16 @@ pub struct BrakeResult {
     pub reaction_distance: f64,
     /// Distance and time of the build-up phase, m and s (0 without one).
     pub build_up_distance: f64,
+    /// Duration of the build-up phase, s.
     pub build_up_time: f64,
     /// From the first touch of the brakes to `to`: build-up plus full
     /// braking, m and s.
     pub braking_distance: f64,
+    /// Time from the first touch of the brakes to `to`, s.
     pub braking_time: f64,
     /// Reaction plus braking, m and s.
     pub stopping_distance: f64,
+    /// Reaction plus braking time, s.
     pub stopping_time: f64,
 }
 
@@ -160,19 +180,25 @@ pub struct BrakeResult {
 pub struct BrakeRow {
     /// m/s
     pub speed: f64,
+    /// Braking distance, m.
     pub braking_distance: Option<f64>,
+    /// Braking time, s.
     pub braking_time: Option<f64>,
+    /// Stopping distance (reaction plus braking), m.
     pub stopping_distance: Option<f64>,
 }
 
 /// A straight line `y = intercept + slope x` in the brake-force plane, N.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Line {
+    /// `y` at `x = 0`, N.
     pub intercept: f64,
+    /// `dy/dx`.
     pub slope: f64,
 }
 
 impl Line {
+    /// `y` at `x`, N.
     pub fn at(&self, x: f64) -> f64 {
         self.intercept + self.slope * x
     }
@@ -187,10 +213,12 @@ pub struct BrakeForceRow {
     pub decel: f64,
     /// Ideal distribution (the parabola): `F_bf = k W_f`, `F_br = k W_r`.
     pub ideal_front: f64,
+    /// Rear brake force of the ideal distribution, N.
     pub ideal_rear: f64,
     /// Installed fixed share at the same total force: `φ F_b`, `(1 − φ) F_b`;
     /// `None` for the ideal distribution.
     pub installed_front: Option<f64>,
+    /// Rear brake force of the installed fixed share, N (`None` if ideal).
     pub installed_rear: Option<f64>,
     /// Front force on the front lock-up line at this row's ideal rear force;
     /// `None` when the front cannot lock (`L ≤ μ h`).
@@ -204,6 +232,7 @@ pub struct BrakeForceRow {
 pub struct BrakeForceDiagram {
     /// The μ of the lock-up lines.
     pub mu: f64,
+    /// The diagram's points, front force ascending.
     pub rows: Vec<BrakeForceRow>,
     /// Front lock-up line, front force against rear force:
     /// `F_bf = μ (A_f + h F_br) / (L − μ h)`; `None` when `L ≤ μ h`.

@@ -1,3 +1,4 @@
+#![deny(missing_docs)]
 //! The physics core: pure functions on SI values, no I/O.
 //!
 //! - [`vehicle`]: the resolved [`Vehicle`] every calculation takes.

@@ -17,6 +17,7 @@ pub enum TopSpeedLimit {
 }
 
 impl TopSpeedLimit {
+    /// The name the table and the JSON use.
     pub fn name(&self) -> &'static str {
         match self {
             TopSpeedLimit::Power => "power",
@@ -33,7 +34,9 @@ pub struct GearTopSpeed {
     pub gear: usize,
     /// m/s
     pub speed: f64,
+    /// Engine speed at the top speed, rpm.
     pub engine_rpm: f64,
+    /// What limits the top speed.
     pub limited_by: TopSpeedLimit,
 }
 
@@ -42,17 +45,22 @@ pub struct GearTopSpeed {
 pub struct Gradeability {
     /// Grade `G = tan θ` (a fraction, not percent).
     pub grade: f64,
+    /// Which limit binds the traction.
     pub limited_by: Limit,
 }
 
 /// The best grade of one gear over its speed range.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct GearMaxGrade {
+    /// 0-based gear index.
     pub gear: usize,
+    /// Grade `G = tan θ` (a fraction).
     pub grade: f64,
     /// m/s
     pub speed: f64,
+    /// Engine speed at that speed, rpm.
     pub engine_rpm: f64,
+    /// Which limit binds the traction there.
     pub limited_by: Limit,
 }
 

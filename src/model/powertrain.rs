@@ -61,6 +61,7 @@ impl TorqueCurve {
 /// Internal-combustion engine.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Engine {
+    /// Full-load torque curve.
     pub curve: TorqueCurve,
     /// Lowest usable speed, rpm.
     pub idle_speed: f64,
@@ -78,14 +79,19 @@ pub struct Engine {
 pub enum MotorMap {
     /// Peak torque (N·m) up to base speed `P / T`, peak power (W) above.
     TorquePower {
+        /// Peak torque, N·m.
         peak_torque: f64,
+        /// Peak power, W.
         peak_power: f64,
     },
+    /// A full-load torque curve from 0 rpm.
     Curve(TorqueCurve),
 }
 
 #[derive(Debug, Clone, PartialEq)]
+/// Electric motor.
 pub struct Motor {
+    /// Its torque against speed.
     pub map: MotorMap,
     /// Top speed, rpm.
     pub max_speed: f64,
@@ -96,7 +102,9 @@ pub struct Motor {
 /// What drives the wheels.
 #[derive(Debug, Clone, PartialEq)]
 pub enum PowerUnit {
+    /// An internal-combustion engine with a clutch.
     Engine(Engine),
+    /// An electric motor.
     Motor(Motor),
 }
 
@@ -165,6 +173,7 @@ impl PowerUnit {
             PowerUnit::Motor(_) => self.torque(0.0).unwrap_or(0.0),
         }
     }
+    /// Whether it is an electric motor.
     pub fn is_motor(&self) -> bool {
         matches!(self, PowerUnit::Motor(_))
     }

@@ -28,6 +28,7 @@ pub struct Resistance {
 }
 
 impl Resistance {
+    /// The sum `F_a + F_r + F_g`, N.
     pub fn total(&self) -> f64 {
         self.aero + self.rolling + self.grade
     }

@@ -51,6 +51,7 @@ impl SsdUnits {
 /// AASHTO's assumptions.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SsdParams {
+    /// The unit system of AASHTO's rounding.
     pub units: SsdUnits,
     /// Brake reaction time `t`, s (AASHTO: 2.5).
     pub reaction_time: f64,
@@ -109,14 +110,14 @@ pub struct SsdRow {
 const NUDGE: f64 = 1e-12;
 
 /// Round to 0.1, halves away from zero, on the value nudged by a relative
-/// [`NUDGE`] away from zero (so 34.75 → 34.8 whatever its last bits).
+/// `NUDGE` (1e-12) away from zero (so 34.75 → 34.8 whatever its last bits).
 pub fn round_tenth(x: f64) -> f64 {
     (x * 10.0 * (1.0 + NUDGE)).round() / 10.0
 }
 
 /// Round up to the next multiple of `step`, an exact multiple staying put
 /// (20.0 → 20, 20.1 → 25): the value is nudged down by a relative
-/// [`NUDGE`] before the ceiling.
+/// `NUDGE` (1e-12) before the ceiling.
 pub fn round_up_to(x: f64, step: f64) -> f64 {
     let q = x / step;
     (q - q.abs() * NUDGE).ceil() * step

@@ -4,9 +4,13 @@
 /// Pacejka's Magic Formula `μ(κ) = D sin(C atan(Bκ − E(Bκ − atan Bκ)))`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MagicFormula {
+    /// Stiffness factor `B`.
     pub b: f64,
+    /// Shape factor `C`.
     pub c: f64,
+    /// Peak factor `D` (the peak μ).
     pub d: f64,
+    /// Curvature factor `E`.
     pub e: f64,
 }
 
@@ -26,7 +30,9 @@ impl MagicFormula {
 /// A named road surface.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Surface {
+    /// The name `--surface` uses.
     pub name: &'static str,
+    /// A one-line description.
     pub description: &'static str,
     /// Magic Formula coefficients.
     pub mf: MagicFormula,

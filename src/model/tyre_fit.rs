@@ -37,6 +37,7 @@ pub const MIN_POINTS: usize = 4;
 /// The fitted curve and how well it fits.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MfFit {
+    /// The fitted coefficients.
     pub mf: MagicFormula,
     /// `sqrt(Σ (μ_fit − μ)² / n)`.
     pub rms_residual: f64,
@@ -57,9 +58,15 @@ impl MfFit {
 #[derive(Debug, Clone, PartialEq)]
 pub enum FitError {
     /// Fewer than [`MIN_POINTS`] points with distinct slip.
-    TooFewPoints { points: usize },
+    TooFewPoints {
+        /// How many there are.
+        points: usize,
+    },
     /// A slip or μ value is NaN or infinite (0-based point index).
-    NonFinite { index: usize },
+    NonFinite {
+        /// The point's index, 0-based.
+        index: usize,
+    },
     /// Every μ is zero: there is no curve to fit.
     NoForce,
     /// No point has a non-zero slip, so the initial slope is undefined.
@@ -68,7 +75,10 @@ pub enum FitError {
     /// sign as κ), so there is no initial slope to start from.
     NoInitialSlope,
     /// The given initial slope is not a finite positive number.
-    InvalidSlope { slope: f64 },
+    InvalidSlope {
+        /// The slope given.
+        slope: f64,
+    },
     /// The iteration did not reach finite coefficients.
     NoConvergence,
 }

@@ -8,13 +8,21 @@ use super::surface::MagicFormula;
 /// A two-axle road vehicle, SI units throughout.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Vehicle {
+    /// Display name.
     pub name: String,
+    /// Mass, dimensions and aerodynamics.
     pub body: Body,
+    /// Tyre radius and rolling resistance.
     pub tyres: Tyres,
+    /// Engine or motor.
     pub power: PowerUnit,
+    /// Gearbox, final drive and driven axles.
     pub transmission: Transmission,
+    /// Rotating inertia for the mass factor.
     pub inertia: Inertia,
+    /// Brake distribution and mass factor.
     pub brakes: Brakes,
+    /// Air density and gravity.
     pub environment: Environment,
 }
 
@@ -57,6 +65,7 @@ impl Body {
 pub struct Tyres {
     /// Rolling radius `r`, m.
     pub rolling_radius: f64,
+    /// Rolling-resistance coefficient `f`.
     pub rolling_resistance: RollingResistance,
     /// Longitudinal Magic Formula of the vehicle's own tyres, if given.
     pub magic_formula: Option<MagicFormula>,
@@ -68,9 +77,19 @@ pub enum RollingResistance {
     /// `f` independent of speed.
     Constant(f64),
     /// `f = f0 (1 + v / v_ref)` (Wong; `v_ref` = 160 km/h in the seed notes).
-    Linear { f0: f64, reference_speed: f64 },
+    Linear {
+        /// `f` at rest.
+        f0: f64,
+        /// `v_ref`, m/s.
+        reference_speed: f64,
+    },
     /// `f = f0 + fs (v / 100 km/h)^2.5` (Wong, passenger car on concrete).
-    Power { f0: f64, fs: f64 },
+    Power {
+        /// `f` at rest.
+        f0: f64,
+        /// The speed term's factor.
+        fs: f64,
+    },
 }
 
 impl RollingResistance {
@@ -91,11 +110,14 @@ impl RollingResistance {
 /// Which axles are driven.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Drive {
+    /// Front-wheel drive.
     Fwd,
+    /// Rear-wheel drive.
     Rwd,
     /// All-wheel drive; `None` = ideal split (both axles saturate together),
     /// `Some(s)` = fixed share `s` of the tractive force on the front axle.
     Awd {
+        /// Front share of the tractive force; `None` for the ideal split.
         front_torque_share: Option<f64>,
     },
 }
@@ -109,6 +131,7 @@ impl Drive {
             Drive::Awd { front_torque_share } => front_torque_share,
         }
     }
+    /// The name the vehicle file and the JSON use.
     pub fn name(&self) -> &'static str {
         match self {
             Drive::Fwd => "fwd",
@@ -123,9 +146,11 @@ impl Drive {
 pub struct Transmission {
     /// Gearbox ratios, first gear first, strictly descending.
     pub gear_ratios: Vec<f64>,
+    /// Final-drive ratio `i_f`.
     pub final_drive: f64,
     /// Overall efficiency `η`, gearbox × final drive, in (0, 1].
     pub efficiency: f64,
+    /// Which axles are driven.
     pub drive: Drive,
     /// Time without tractive force during an up-shift, s.
     pub shift_time: f64,
@@ -134,6 +159,7 @@ pub struct Transmission {
 }
 
 impl Transmission {
+    /// Number of gears.
     pub fn gears(&self) -> usize {
         self.gear_ratios.len()
     }

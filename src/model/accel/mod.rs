@@ -53,6 +53,7 @@ pub const DEFAULT_DT: f64 = 0.05;
 /// Smallest and largest accepted integration step, s. The lower bound keeps a
 /// run that goes to [`MAX_TIME`] to a few million steps.
 pub const MIN_DT: f64 = 1e-4;
+/// Largest accepted integration step, s.
 pub const MAX_DT: f64 = 1.0;
 /// The run without an end speed stops when the acceleration falls below this
 /// (docs/model.md §11 "End of the run": top speed reached), m/s².
@@ -81,6 +82,7 @@ pub enum Shift {
 }
 
 impl Shift {
+    /// The name `--shift` and the JSON use.
     pub fn name(&self) -> &'static str {
         match self {
             Shift::Optimal => "optimal",
@@ -107,6 +109,7 @@ pub struct AccelOptions {
     pub time_limit: Option<f64>,
     /// End after this distance, m.
     pub distance_limit: Option<f64>,
+    /// Up-shift strategy.
     pub shift: Shift,
     /// Hold this gear (0-based) for the whole run, no shifts (elasticity
     /// runs such as 80–120 km/h in 4th).
@@ -175,6 +178,7 @@ pub enum Phase {
 }
 
 impl Phase {
+    /// The name the table and the JSON use.
     pub fn name(&self) -> &'static str {
         match self {
             Phase::Launch => "launch",
@@ -195,6 +199,7 @@ pub struct AccelSample {
     pub distance: f64,
     /// Engaged gear, 0-based; during a shift the gear being engaged.
     pub gear: usize,
+    /// What the driveline is doing.
     pub phase: Phase,
     /// Engine speed, rpm: the launch speed while the clutch slips; during a
     /// shift the speed the engaging gear imposes.
@@ -219,6 +224,7 @@ pub enum ShiftReason {
 }
 
 impl ShiftReason {
+    /// The name the JSON uses.
     pub fn name(&self) -> &'static str {
         match self {
             ShiftReason::Optimal => "optimal",
@@ -240,6 +246,7 @@ pub struct ShiftEvent {
     pub time: f64,
     /// Engine speed in the gear being left, rpm.
     pub engine_rpm: f64,
+    /// Why the shift happened.
     pub reason: ShiftReason,
 }
 
@@ -266,6 +273,7 @@ pub enum Outcome {
 }
 
 impl Outcome {
+    /// The name the JSON uses.
     pub fn name(&self) -> &'static str {
         match self {
             Outcome::ReachedSpeed => "reached_speed",
@@ -284,29 +292,54 @@ impl Outcome {
 pub enum AccelError {
     /// An option is out of range.
     InvalidOption {
+        /// The option's name.
         name: &'static str,
+        /// Its value (SI).
         value: f64,
+        /// What it should be.
         expected: &'static str,
     },
     /// `hold_gear` names a gear the transmission does not have.
-    NoSuchGear { gear: usize, gears: usize },
+    NoSuchGear {
+        /// The gear asked for, 0-based.
+        gear: usize,
+        /// How many gears there are.
+        gears: usize,
+    },
     /// The held gear's engine speed at the start speed is outside its range.
     HeldGearOutOfRange {
+        /// The held gear, 0-based.
         gear: usize,
+        /// The start speed, m/s.
         speed: f64,
+        /// The engine speed there, rpm.
         engine_rpm: f64,
     },
     /// No gear can run at the start speed.
-    NoGear { speed: f64 },
+    NoGear {
+        /// The start speed, m/s.
+        speed: f64,
+    },
     /// From rest, the launch cannot overcome the resistance on this road.
-    CannotMoveOff { grade: f64 },
+    CannotMoveOff {
+        /// The road's grade (a fraction).
+        grade: f64,
+    },
     /// At the start speed the acceleration is already below [`MIN_ACCEL`].
-    NoAcceleration { speed: f64, gear: usize },
+    NoAcceleration {
+        /// The start speed, m/s.
+        speed: f64,
+        /// The starting gear, 0-based.
+        gear: usize,
+    },
     /// The vehicle data give no finite acceleration (e.g. zero mass).
     InvalidVehicle,
     /// The state became NaN or infinite during the run (extreme drag,
     /// rolling resistance or wind).
-    NonFinite { time: f64 },
+    NonFinite {
+        /// When, s.
+        time: f64,
+    },
 }
 
 impl fmt::Display for AccelError {

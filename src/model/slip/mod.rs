@@ -77,6 +77,7 @@ pub use output::{share_grid, SplitPoint, SplitSweep};
 pub const SLIP_DT: f64 = 1e-3;
 /// Accepted range of the slip model's step, s.
 pub const MIN_SLIP_DT: f64 = 1e-5;
+/// Largest accepted step of the slip model, s.
 pub const MAX_SLIP_DT: f64 = 0.01;
 /// Default slip regularisation speed `ε`, m/s.
 pub const DEFAULT_SLIP_EPS: f64 = 0.1;
@@ -201,21 +202,27 @@ pub struct SlipSample {
     pub base: AccelSample,
     /// Slip `κ` of the front and rear tyre.
     pub slip_front: f64,
+    /// Slip `κ` of the rear tyre.
     pub slip_rear: f64,
     /// Tyre ground forces `F_x`, N.
     pub fx_front: f64,
+    /// Rear tyre ground force `F_x`, N.
     pub fx_rear: f64,
     /// Normal loads `F_z`, N.
     pub fz_front: f64,
+    /// Rear normal load `F_z`, N.
     pub fz_rear: f64,
     /// Wheel speeds `ω`, rad/s.
     pub wheel_speed_front: f64,
+    /// Rear wheel speed `ω`, rad/s.
     pub wheel_speed_rear: f64,
     /// Wheel accelerations `ω̇`, rad/s².
     pub wheel_accel_front: f64,
+    /// Rear wheel acceleration `ω̇`, rad/s².
     pub wheel_accel_rear: f64,
     /// Drive torque at each axle, N·m (after the engine's inertia torque).
     pub torque_front: f64,
+    /// Drive torque at the rear axle, N·m.
     pub torque_rear: f64,
     /// Front share of the drive torque at this instant.
     pub front_share: f64,

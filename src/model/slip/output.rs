@@ -11,6 +11,7 @@ use crate::model::vehicle::Vehicle;
 /// start).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SplitPoint {
+    /// Front share of the drive torque.
     pub front_share: f64,
     /// s
     pub time: Option<f64>,
@@ -23,6 +24,7 @@ pub struct SplitPoint {
 /// The runs of a sweep and the fastest one.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SplitSweep {
+    /// One point per share, in the order of the shares.
     pub points: Vec<SplitPoint>,
     /// Index of the shortest time (the first of equal times).
     pub best: Option<usize>,
