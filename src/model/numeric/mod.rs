@@ -222,8 +222,9 @@ pub fn first_event_guided<S: Clone, P: Clone>(
         }
         let (fired, y) = b.try_at(f, &step, &fires, &phi);
         last_fired = fired;
+        let converged = (f - f1).abs() <= ulps(f);
         (f0, y0, f1, y1) = (f1, y1, f, y);
-        if b.hi - b.lo <= ulps(b.hi) {
+        if converged || b.hi - b.lo <= ulps(b.hi) {
             break;
         }
     }

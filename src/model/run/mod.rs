@@ -285,7 +285,19 @@ impl<M: Dynamics> Sim<'_, M> {
         }
         let trial = |f: f64| self.step(mode, s0, p0, f * h);
         match self.model.corner(mode, s0, &full) {
-            Some(b) => first_event_guided(trial, fires, (landed, p_full), |s| s.v - b, s0.v - b),
+            Some(b) => {
+                // The computed speed passes the corner where the exact one
+                // crosses half a unit in the last place above it (rounding
+                // to nearest); aim there, not at a plateau of `v == b`.
+                let next_up = if b > 0.0 && b.is_finite() {
+                    f64::from_bits(b.to_bits() + 1)
+                } else {
+                    b
+                };
+                let half = 0.5 * (next_up - b);
+                let phi = |s: &State<M::W>| (s.v - b) - half;
+                first_event_guided(trial, fires, (landed, p_full), phi, (s0.v - b) - half)
+            }
             None => first_event(trial, fires, (landed, p_full)),
         }
     }
