@@ -267,8 +267,8 @@ pub enum Outcome {
     DistanceLimit,
     /// The guard on simulated time ([`MAX_TIME`]) or on the number of steps.
     TimeCap,
-    /// The vehicle stopped while coasting through a shift, or the engaged
-    /// gear cannot run at the speed the shift ended at.
+    /// The vehicle stopped while coasting through a shift, or no gear from
+    /// the one being engaged upwards can run at the speed the shift ended at.
     Stalled,
 }
 
