@@ -1,5 +1,5 @@
 //! The adhesion limit of the driven axles, solved together with the load
-//! transfer that the tractive force itself causes (SPEC §4.5).
+//! transfer that the tractive force itself causes (docs/model.md §5).
 
 use super::road::Road;
 use super::vehicle::{Drive, Vehicle};
@@ -14,6 +14,7 @@ pub enum Limit {
 }
 
 impl Limit {
+    /// The name the table and the JSON use.
     pub fn name(&self) -> &'static str {
         match self {
             Limit::Engine => "engine",
@@ -26,11 +27,14 @@ impl Limit {
 /// `F(θ) = p cos θ + q`, N (drag and `f` depend on speed only).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct AdhesionLine {
+    /// Coefficient of `cos θ`, N.
     pub p: f64,
+    /// Constant term, N.
     pub q: f64,
 }
 
 impl AdhesionLine {
+    /// The limit at `cos θ`, N.
     pub fn at(&self, cos_theta: f64) -> f64 {
         self.p * cos_theta + self.q
     }

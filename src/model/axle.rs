@@ -1,4 +1,4 @@
-//! Dynamic axle loads of the two-axle rigid body (SPEC §4.4).
+//! Dynamic axle loads of the two-axle rigid body (docs/model.md §4).
 
 use super::road::Road;
 use super::vehicle::Vehicle;
@@ -6,7 +6,9 @@ use super::vehicle::Vehicle;
 /// Normal loads on the front and rear axle, N.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct AxleLoads {
+    /// Front axle load, N.
     pub front: f64,
+    /// Rear axle load, N.
     pub rear: f64,
 }
 

@@ -1,4 +1,4 @@
-//! Braking (SPEC §4.8, after Mannering, Kilareski and Washburn, *Principles
+//! Braking (docs/model.md §9, after Mannering, Kilareski and Washburn, *Principles
 //! of Highway Engineering and Traffic Analysis*, ch. 2): the lock-up point of
 //! a fixed brake-force distribution, the braking efficiency it implies, and
 //! braking and stopping distances integrated exactly over speed.
@@ -15,6 +15,7 @@
 //! `F_bf / F_b = (l_r + h (μ + f)) / L`, on every grade (Mannering eq. 2.30
 //! and 2.31 give the level-road form).
 
+use super::numeric::{gauss_legendre_5, rk4};
 use super::road::Road;
 use super::vehicle::Vehicle;
 use std::fmt;
@@ -22,7 +23,9 @@ use std::fmt;
 /// Which axle reaches the adhesion limit first as the brake pedal is pressed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum LockUp {
+    /// The front axle locks first.
     Front,
+    /// The rear axle locks first.
     Rear,
     /// Both together: the ideal distribution, or a fixed share within
     /// [`IDEAL_SHARE_TOLERANCE`] of it.
@@ -30,6 +33,7 @@ pub enum LockUp {
 }
 
 impl LockUp {
+    /// The name the JSON uses.
     pub fn name(&self) -> &'static str {
         match self {
             LockUp::Front => "front",
@@ -49,9 +53,17 @@ pub enum BrakeError {
     /// The retarding force `η_b μ W cos θ + F_a + F_r + W sin θ` is not
     /// positive at `speed` (m/s): a downhill steeper than the brakes can
     /// hold, so the vehicle never slows to that speed.
-    CannotStop { speed: f64 },
+    CannotStop {
+        /// m/s
+        speed: f64,
+    },
     /// A quantity that must be finite and in range is not.
-    Invalid { what: &'static str, value: f64 },
+    Invalid {
+        /// Which quantity.
+        what: &'static str,
+        /// Its value.
+        value: f64,
+    },
 }
 
 impl fmt::Display for BrakeError {
@@ -87,7 +99,7 @@ pub struct BrakeOptions {
 }
 
 impl Default for BrakeOptions {
-    /// 100 km/h to standstill, 1 s reaction, no build-up (SPEC §3 `brake`).
+    /// 100 km/h to standstill, 1 s reaction, no build-up (docs/model.md §9).
     fn default() -> Self {
         BrakeOptions {
             from: 100.0 / 3.6,
@@ -100,21 +112,24 @@ impl Default for BrakeOptions {
 }
 
 /// The brake-force distribution at the point of impending lock-up (drag
-/// neglected, SPEC §4.8).
+/// neglected, docs/model.md §9).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LockUpAnalysis {
     /// Ideal front share `(l_r + h (μ + f)) / L` of the brake force.
     pub ideal_front_share: f64,
     /// Installed fixed front share φ, `None` for the ideal distribution.
     pub front_share: Option<f64>,
+    /// Which axle locks first as the brake force rises.
     pub locks_first: LockUp,
     /// Largest total brake force without lock-up, `F_b,max`, N.
     pub brake_force: f64,
     /// Front and rear brake force at that point, N.
     pub front_brake_force: f64,
+    /// Rear brake force at that point, N.
     pub rear_brake_force: f64,
     /// Dynamic axle loads at that point, N.
     pub front_load: f64,
+    /// Rear dynamic axle load at that point, N.
     pub rear_load: f64,
     /// Deceleration at that point, `(F_b,max + f W cos θ + W sin θ) / m`, m/s².
     pub decel: f64,
@@ -128,14 +143,17 @@ pub struct BrakeResult {
     /// Deceleration at the start of full braking, `D(v_from) / (γ_b m)`, m/s²,
     /// with `D(v) = η_b μ W cos θ + F_a(v) + F_r(v) + W sin θ`.
     pub max_decel: f64,
+    /// Which axle locks first as the brake force rises.
     pub locks_first: LockUp,
     /// η_b used in the distance integral (the override if one was given).
     pub braking_efficiency: f64,
     /// Dynamic axle loads at the most brake force without lock-up, N: the
-    /// lock-up analysis's (SPEC §4.8: drag neglected, translational mass),
+    /// lock-up analysis's (docs/model.md §9: drag neglected, translational mass),
     /// so that the locking axle's brake force is exactly μ times its load.
     pub front_load: f64,
+    /// Rear dynamic axle load there, N.
     pub rear_load: f64,
+    /// Ideal front share of the brake force.
     pub ideal_front_share: f64,
     /// The full lock-up analysis behind `locks_first` and η_b.
     pub lock_up: LockUpAnalysis,
@@ -143,13 +161,16 @@ pub struct BrakeResult {
     pub reaction_distance: f64,
     /// Distance and time of the build-up phase, m and s (0 without one).
     pub build_up_distance: f64,
+    /// Duration of the build-up phase, s.
     pub build_up_time: f64,
     /// From the first touch of the brakes to `to`: build-up plus full
     /// braking, m and s.
     pub braking_distance: f64,
+    /// Time from the first touch of the brakes to `to`, s.
     pub braking_time: f64,
     /// Reaction plus braking, m and s.
     pub stopping_distance: f64,
+    /// Reaction plus braking time, s.
     pub stopping_time: f64,
 }
 
@@ -159,19 +180,25 @@ pub struct BrakeResult {
 pub struct BrakeRow {
     /// m/s
     pub speed: f64,
+    /// Braking distance, m.
     pub braking_distance: Option<f64>,
+    /// Braking time, s.
     pub braking_time: Option<f64>,
+    /// Stopping distance (reaction plus braking), m.
     pub stopping_distance: Option<f64>,
 }
 
 /// A straight line `y = intercept + slope x` in the brake-force plane, N.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Line {
+    /// `y` at `x = 0`, N.
     pub intercept: f64,
+    /// `dy/dx`.
     pub slope: f64,
 }
 
 impl Line {
+    /// `y` at `x`, N.
     pub fn at(&self, x: f64) -> f64 {
         self.intercept + self.slope * x
     }
@@ -186,10 +213,12 @@ pub struct BrakeForceRow {
     pub decel: f64,
     /// Ideal distribution (the parabola): `F_bf = k W_f`, `F_br = k W_r`.
     pub ideal_front: f64,
+    /// Rear brake force of the ideal distribution, N.
     pub ideal_rear: f64,
     /// Installed fixed share at the same total force: `φ F_b`, `(1 − φ) F_b`;
     /// `None` for the ideal distribution.
     pub installed_front: Option<f64>,
+    /// Rear brake force of the installed fixed share, N (`None` if ideal).
     pub installed_rear: Option<f64>,
     /// Front force on the front lock-up line at this row's ideal rear force;
     /// `None` when the front cannot lock (`L ≤ μ h`).
@@ -203,6 +232,7 @@ pub struct BrakeForceRow {
 pub struct BrakeForceDiagram {
     /// The μ of the lock-up lines.
     pub mu: f64,
+    /// The diagram's points, front force ascending.
     pub rows: Vec<BrakeForceRow>,
     /// Front lock-up line, front force against rear force:
     /// `F_bf = μ (A_f + h F_br) / (L − μ h)`; `None` when `L ≤ μ h`.
@@ -236,25 +266,11 @@ fn check(what: &'static str, value: f64, ok: bool) -> Result<(), BrakeError> {
     }
 }
 
-/// Five-point Gauss–Legendre rule on `[a, b]` (nodes and weights in closed
-/// form: 0, ±⅓√(5 ∓ 2√(10/7)); 128/225, (322 ± 13√70)/900).
-fn gauss5(f: &impl Fn(f64) -> f64, a: f64, b: f64) -> f64 {
-    let r = (10.0f64 / 7.0).sqrt();
-    let x1 = (5.0 - 2.0 * r).sqrt() / 3.0;
-    let x2 = (5.0 + 2.0 * r).sqrt() / 3.0;
-    let s70 = 70f64.sqrt();
-    let w0 = 128.0 / 225.0;
-    let w1 = (322.0 + 13.0 * s70) / 900.0;
-    let w2 = (322.0 - 13.0 * s70) / 900.0;
-    let (c, h) = (0.5 * (a + b), 0.5 * (b - a));
-    h * (w0 * f(c) + w1 * (f(c - h * x1) + f(c + h * x1)) + w2 * (f(c - h * x2) + f(c + h * x2)))
-}
-
 /// Adaptive Gauss–Legendre: a panel is accepted when it agrees with the sum
 /// of its two halves to `tol`, otherwise both halves are refined.
 fn adaptive(f: &impl Fn(f64) -> f64, a: f64, b: f64, whole: f64, tol: f64, depth: u32) -> f64 {
     let m = 0.5 * (a + b);
-    let (left, right) = (gauss5(f, a, m), gauss5(f, m, b));
+    let (left, right) = (gauss_legendre_5(f, a, m), gauss_legendre_5(f, m, b));
     let halves = left + right;
     if depth == 0 || (halves - whole).abs() <= tol || !halves.is_finite() {
         return halves;
@@ -269,7 +285,7 @@ fn integrate(f: impl Fn(f64) -> f64, a: f64, b: f64, breaks: &[f64]) -> f64 {
     pts.push(b);
     pts.windows(2)
         .map(|w| {
-            let whole = gauss5(&f, w[0], w[1]);
+            let whole = gauss_legendre_5(&f, w[0], w[1]);
             adaptive(
                 &f,
                 w[0],
@@ -373,23 +389,21 @@ impl<'a> FullBraking<'a> {
         };
         let dt = duration / BUILD_UP_STEPS as f64;
         let rhs = |t: f64, v: f64| -(t / t_b) * self.decel(v);
-        let (mut v, mut s) = (from, 0.0);
+        // State `[s, v]`: `s' = v`, `v' = rhs(t, v)`.
+        let f = |t: f64, y: &[f64; 2]| [y[1], rhs(t, y[1])];
+        let mut y = [0.0, from];
         for i in 0..BUILD_UP_STEPS {
             let t = dt * i as f64;
-            let k1 = rhs(t, v);
-            let k2 = rhs(t + 0.5 * dt, v + 0.5 * dt * k1);
-            let k3 = rhs(t + 0.5 * dt, v + 0.5 * dt * k2);
-            let k4 = rhs(t + dt, v + dt * k3);
-            s += dt * (v + dt * (k1 + k2 + k3) / 6.0);
-            v += dt * (k1 + 2.0 * k2 + 2.0 * k3 + k4) / 6.0;
+            y = rk4(f, t, &y, f(t, &y), dt);
         }
+        let [s, v] = y;
         let end = if ends_stop { to } else { v.clamp(to, from) };
         Ok((duration, s, end))
     }
 }
 
 impl Vehicle {
-    /// The lock-up analysis of SPEC §4.8 at speed `v` (m/s; it sets the
+    /// The lock-up analysis of docs/model.md §9 at speed `v` (m/s; it sets the
     /// rolling coefficient `f`, as Mannering evaluates `f_rl` at the
     /// initial speed), for the vehicle's brake distribution on `road`.
     ///
@@ -454,7 +468,7 @@ impl Vehicle {
         })
     }
 
-    /// A stop on `road` (SPEC §3 `brake`, §4.8): lock-up analysis at
+    /// A stop on `road` (docs/model.md §9): lock-up analysis at
     /// `opts.from`, then reaction (`v_from t_r`), build-up (see
     /// `build_up_time`) and full braking integrated exactly over speed,
     /// `ds = γ_b m v dv / D(v)`, `dt = γ_b m dv / D(v)`.

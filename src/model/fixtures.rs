@@ -1,11 +1,11 @@
 //! Vehicles built in code, for tests and benchmarks of the core. They are the
-//! SPEC §2 example file, so a test's hand calculation can be checked against
-//! the numbers printed there.
+//! bundled example files (`vperf examples`), so a test's hand calculation can
+//! be checked against the numbers printed there.
 
 use super::powertrain::{Engine, Motor, MotorMap, PowerUnit, TorqueCurve};
 use super::vehicle::*;
 
-/// The SPEC §2 example: the seed lecture's generic car (1400 kg, c_W 0.30,
+/// The bundled `generic-car`: the lecture's generic car (1400 kg, c_W 0.30,
 /// A 2.8 m², gears 3.30/1.99/1.36/1.00/0.79, final drive 3.85), RWD,
 /// 195/65R15 (r = 0.1905 + 0.12675 = 0.31725 m), f = 0.012.
 pub fn generic_car() -> Vehicle {
@@ -26,10 +26,10 @@ pub fn generic_car() -> Vehicle {
             magic_formula: None,
         },
         power: PowerUnit::Engine(Engine {
-            curve: TorqueCurve {
-                rpm: vec![1000.0, 2000.0, 3500.0, 5000.0, 6000.0],
-                torque: vec![110.0, 140.0, 160.0, 150.0, 132.0],
-            },
+            curve: TorqueCurve::new(
+                vec![1000.0, 2000.0, 3500.0, 5000.0, 6000.0],
+                vec![110.0, 140.0, 160.0, 150.0, 132.0],
+            ),
             idle_speed: 1000.0,
             max_speed: 6000.0,
             launch_speed: 3500.0,

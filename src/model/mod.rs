@@ -1,3 +1,4 @@
+#![deny(missing_docs)]
 //! The physics core: pure functions on SI values, no I/O.
 //!
 //! - [`vehicle`]: the resolved [`Vehicle`] every calculation takes.
@@ -18,12 +19,13 @@ pub mod adhesion;
 pub mod axle;
 pub mod braking;
 pub mod fixtures;
+pub mod numeric;
 pub mod performance;
 pub mod powertrain;
 pub mod resistance;
 pub mod road;
+pub mod run;
 pub mod slip;
-pub mod solve;
 pub mod ssd;
 pub mod surface;
 #[cfg(test)]

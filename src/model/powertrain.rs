@@ -1,7 +1,8 @@
-//! Engine or motor to wheel (SPEC §4.3) and the mass factor (SPEC §4.6).
+//! Engine or motor to wheel (docs/model.md §3) and the mass factor (docs/model.md §11).
 
 use super::vehicle::Vehicle;
 use std::f64::consts::PI;
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 /// Full-load torque against speed, interpolated linearly between points.
 #[derive(Debug, Clone, PartialEq)]
@@ -10,26 +11,40 @@ pub struct TorqueCurve {
     pub rpm: Vec<f64>,
     /// Torque, N·m, one per speed point.
     pub torque: Vec<f64>,
+    /// The segment of the last lookup (a hint: it changes only the cost).
+    hint: SegmentHint,
+}
+
+/// The segment a curve lookup found last; any value gives the same result.
+#[derive(Debug, Default)]
+struct SegmentHint(AtomicUsize);
+
+impl Clone for SegmentHint {
+    fn clone(&self) -> Self {
+        SegmentHint(AtomicUsize::new(self.0.load(Ordering::Relaxed)))
+    }
+}
+
+/// Curves are equal by their points; the hint is no part of the value.
+impl PartialEq for SegmentHint {
+    fn eq(&self, _: &Self) -> bool {
+        true
+    }
 }
 
 impl TorqueCurve {
+    /// The curve through the points `(rpm[i], torque[i])`, rpm strictly
+    /// increasing.
+    pub fn new(rpm: Vec<f64>, torque: Vec<f64>) -> TorqueCurve {
+        TorqueCurve {
+            rpm,
+            torque,
+            hint: SegmentHint::default(),
+        }
+    }
     /// Linear interpolation; `None` outside `[first, last]` rpm.
     pub fn at(&self, rpm: f64) -> Option<f64> {
-        let n = self.rpm.len();
-        if n == 0 || !(rpm >= self.rpm[0] && rpm <= self.rpm[n - 1]) {
-            return None;
-        }
-        // The index of the first point above `rpm` (curves are short: a
-        // linear scan beats a binary search and allocates nothing).
-        let k = self
-            .rpm
-            .iter()
-            .position(|&x| x > rpm)
-            .unwrap_or(n - 1)
-            .max(1);
-        let (x0, x1) = (self.rpm[k - 1], self.rpm[k]);
-        let (y0, y1) = (self.torque[k - 1], self.torque[k]);
-        Some(y0 + (y1 - y0) * (rpm - x0) / (x1 - x0))
+        super::numeric::linear_with_hint(&self.rpm, &self.torque, rpm, &self.hint.0)
     }
     /// Speed of the highest torque point, rpm (the first one on a plateau).
     pub fn peak_torque_rpm(&self) -> f64 {
@@ -46,6 +61,7 @@ impl TorqueCurve {
 /// Internal-combustion engine.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Engine {
+    /// Full-load torque curve.
     pub curve: TorqueCurve,
     /// Lowest usable speed, rpm.
     pub idle_speed: f64,
@@ -63,14 +79,19 @@ pub struct Engine {
 pub enum MotorMap {
     /// Peak torque (N·m) up to base speed `P / T`, peak power (W) above.
     TorquePower {
+        /// Peak torque, N·m.
         peak_torque: f64,
+        /// Peak power, W.
         peak_power: f64,
     },
+    /// A full-load torque curve from 0 rpm.
     Curve(TorqueCurve),
 }
 
 #[derive(Debug, Clone, PartialEq)]
+/// Electric motor.
 pub struct Motor {
+    /// Its torque against speed.
     pub map: MotorMap,
     /// Top speed, rpm.
     pub max_speed: f64,
@@ -81,7 +102,9 @@ pub struct Motor {
 /// What drives the wheels.
 #[derive(Debug, Clone, PartialEq)]
 pub enum PowerUnit {
+    /// An internal-combustion engine with a clutch.
     Engine(Engine),
+    /// An electric motor.
     Motor(Motor),
 }
 
@@ -150,6 +173,7 @@ impl PowerUnit {
             PowerUnit::Motor(_) => self.torque(0.0).unwrap_or(0.0),
         }
     }
+    /// Whether it is an electric motor.
     pub fn is_motor(&self) -> bool {
         matches!(self, PowerUnit::Motor(_))
     }
@@ -189,7 +213,7 @@ impl Vehicle {
             .torque(rpm)
             .map(|t| self.wheel_force_from_torque(gear, t))
     }
-    /// Mass factor γ of `gear` (SPEC §4.6). `[inertia] mass_factor` if given.
+    /// Mass factor γ of `gear` (docs/model.md §11). `[inertia] mass_factor` if given.
     /// Engine: from the inertias `1 + (I_w + I_e (i_g i_f)² η) / (m r²)` when
     /// either is given, otherwise Mannering's empirical `1.04 + 0.0025 (i_g i_f)²`.
     /// Motor: from the inertias when the wheels' is given, otherwise `1.04`

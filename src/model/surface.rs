@@ -1,12 +1,16 @@
 //! Road surfaces: peak and locked-wheel adhesion and the longitudinal Magic
-//! Formula (SPEC §4.9).
+//! Formula (docs/model.md §8).
 
 /// Pacejka's Magic Formula `μ(κ) = D sin(C atan(Bκ − E(Bκ − atan Bκ)))`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MagicFormula {
+    /// Stiffness factor `B`.
     pub b: f64,
+    /// Shape factor `C`.
     pub c: f64,
+    /// Peak factor `D` (the peak μ).
     pub d: f64,
+    /// Curvature factor `E`.
     pub e: f64,
 }
 
@@ -19,14 +23,16 @@ impl MagicFormula {
     /// Peak of the curve over `κ ∈ [0, 1]`: `(κ_peak, μ_peak)`, by a dense scan
     /// refined with golden-section search.
     pub fn peak(&self) -> (f64, f64) {
-        super::solve::maximise(|k| self.mu(k), 0.0, 1.0, 2000)
+        super::numeric::maximise(|k| self.mu(k), 0.0, 1.0, 2000)
     }
 }
 
 /// A named road surface.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Surface {
+    /// The name `--surface` uses.
     pub name: &'static str,
+    /// A one-line description.
     pub description: &'static str,
     /// Magic Formula coefficients.
     pub mf: MagicFormula,

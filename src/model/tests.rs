@@ -1,4 +1,4 @@
-//! Hand calculations for the core on the generic car of SPEC §2
+//! Hand calculations for the core on the bundled generic car
 //! (`fixtures::generic_car`): m = 1400 kg, W = 13 734 N, L = 2.60 m,
 //! l_f = 1.17 m, l_r = 1.43 m, h = h_a = 0.55 m, f = 0.012, r = 0.31725 m,
 //! η = 0.90, i_f = 3.85, first gear 3.30 (overall 12.705).
@@ -293,7 +293,7 @@ fn best_grade_per_gear_falls_with_gear() {
 fn closed_form_gradeability_equals_a_brute_force_root() {
     // The closed form against bisection of min(F, F_max(θ)) − F_a − W(f cos θ + sin θ),
     // over drives, adhesion, wind, drag height and both limits.
-    use super::solve::bisect;
+    use super::numeric::bisect;
     for (drive, mu, wind, ha, gear, kmh) in [
         (Drive::Rwd, 1.0, 0.0, 0.55, 0, 30.0),
         (Drive::Rwd, 0.3, 5.0, 0.70, 0, 30.0),

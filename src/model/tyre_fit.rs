@@ -1,7 +1,7 @@
 //! Least-squares fit of the longitudinal Magic Formula
 //! `μ(κ) = D sin(C atan(Bκ − E(Bκ − atan Bκ)))` to measured `(κ, μ)` points.
 //!
-//! The Chalmers assignment (seed 003, Task 1b) tunes C, D and E by hand over
+//! The Chalmers assignment (Task 1b) tunes C, D and E by hand over
 //! nested loops, with B tied to the initial slope `BCD = dμ/dκ|₀`. Here the
 //! same four coefficients are found by Levenberg–Marquardt on the sum of
 //! squared residuals, started where the shape of the data puts them
@@ -24,7 +24,7 @@
 //! [`fit_magic_formula_with_slope`] holds the initial slope at a given value
 //! and fits C, D and E only (B = K/(C D)), the seed's procedure exactly.
 
-use super::solve::solve_linear;
+use super::numeric::solve_linear;
 use super::surface::MagicFormula;
 use std::f64::consts::{FRAC_PI_2, PI};
 use std::fmt;
@@ -37,6 +37,7 @@ pub const MIN_POINTS: usize = 4;
 /// The fitted curve and how well it fits.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MfFit {
+    /// The fitted coefficients.
     pub mf: MagicFormula,
     /// `sqrt(Σ (μ_fit − μ)² / n)`.
     pub rms_residual: f64,
@@ -57,9 +58,15 @@ impl MfFit {
 #[derive(Debug, Clone, PartialEq)]
 pub enum FitError {
     /// Fewer than [`MIN_POINTS`] points with distinct slip.
-    TooFewPoints { points: usize },
+    TooFewPoints {
+        /// How many there are.
+        points: usize,
+    },
     /// A slip or μ value is NaN or infinite (0-based point index).
-    NonFinite { index: usize },
+    NonFinite {
+        /// The point's index, 0-based.
+        index: usize,
+    },
     /// Every μ is zero: there is no curve to fit.
     NoForce,
     /// No point has a non-zero slip, so the initial slope is undefined.
@@ -68,7 +75,10 @@ pub enum FitError {
     /// sign as κ), so there is no initial slope to start from.
     NoInitialSlope,
     /// The given initial slope is not a finite positive number.
-    InvalidSlope { slope: f64 },
+    InvalidSlope {
+        /// The slope given.
+        slope: f64,
+    },
     /// The iteration did not reach finite coefficients.
     NoConvergence,
 }

@@ -1,5 +1,6 @@
 use super::*;
 use crate::model::accel::QUARTER_MILE;
+use crate::model::accel::{Outcome, Shift, ShiftReason};
 use crate::model::fixtures::{electric_car, generic_car};
 use crate::model::powertrain::{rpm_to_rad_s, Motor, MotorMap};
 use crate::model::surface::surface;
@@ -173,8 +174,7 @@ fn free_rolling_vehicle_decelerates_by_the_rolling_offset_alone() {
         t: 0.0,
         x: 0.0,
         v: 20.0,
-        wf: 20.0 / r,
-        wr: 20.0 / r,
+        w: [20.0 / r, 20.0 / r],
     };
     let mut at = Vec::new();
     for i in 0..=2000 {
@@ -188,9 +188,9 @@ fn free_rolling_vehicle_decelerates_by_the_rolling_offset_alone() {
     assert!((expected + 0.115_266).abs() < 2e-6, "{expected}");
     let measured = (at[2].v - at[1].v) / (at[2].t - at[1].t);
     assert!(rel(measured, expected) < 1e-4, "{measured} vs {expected}");
-    // The loads are SPEC §4.4 with that deceleration (axle_loads, an
+    // The loads are docs/model.md §4's with that deceleration (axle_loads, an
     // independent implementation), and add up to W.
-    let e = model.eval(mode, at[2].v, at[2].wf, at[2].wr);
+    let e = model.eval(mode, at[2].v, at[2].w[0], at[2].w[1]);
     let loads = car.axle_loads(&road, 0.0, e.vdot);
     assert!((e.fzf - loads.front).abs() < 1e-6 && (e.fzr - loads.rear).abs() < 1e-6);
     assert!((e.fzf + e.fzr - car.weight()).abs() < 1e-6);
@@ -306,11 +306,11 @@ fn steady_state_slip_balances_the_wheel_torque() {
     let f = car.rolling_coefficient(s.base.speed);
     let target = (t / r - f * s.fz_rear) / s.fz_rear;
     let (kp, _) = tyre.peak();
-    let kappa = crate::model::solve::bisect(|k| tyre.mu(k) - target, 0.0, kp);
+    let kappa = crate::model::numeric::bisect(|k| tyre.mu(k) - target, 0.0, kp);
     assert!(rel(s.slip_rear, kappa) < 2e-3, "{} vs {kappa}", s.slip_rear);
     // The undriven front wheel rolls with the small negative slip of its
     // rolling resistance alone: μ(κ_f) = −f.
-    let kf = crate::model::solve::bisect(|k| tyre.mu(k) + f, -kp, 0.0);
+    let kf = crate::model::numeric::bisect(|k| tyre.mu(k) + f, -kp, 0.0);
     assert!(rel(s.slip_front, kf) < 2e-3, "{} vs {kf}", s.slip_front);
     // And the slip model's top speed is the quasi-static one within the
     // slip's own effect on the engine speed (under 1 %).
@@ -326,20 +326,14 @@ fn steady_state_slip_balances_the_wheel_torque() {
 
 /// One classical RK4 step of the same right-hand side.
 fn rk4(model: &Model, mode: Mode, s: &State, h: f64) -> State {
-    let y = [s.v, s.wf, s.wr];
-    let add = |a: [f64; 3], k: [f64; 3], c: f64| std::array::from_fn(|i| a[i] + c * k[i]);
-    let k1 = model.deriv(mode, y);
-    let k2 = model.deriv(mode, add(y, k1, 0.5 * h));
-    let k3 = model.deriv(mode, add(y, k2, 0.5 * h));
-    let k4 = model.deriv(mode, add(y, k3, h));
-    let n: [f64; 3] =
-        std::array::from_fn(|i| y[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]));
+    let y = [s.v, s.w[0], s.w[1]];
+    let f = |_t: f64, y: &[f64; 3]| model.deriv(mode, *y);
+    let n = crate::model::numeric::rk4(f, s.t, &y, f(s.t, &y), h);
     State {
         t: s.t + h,
         x: s.x + h * s.v,
         v: n[0],
-        wf: n[1],
-        wr: n[2],
+        w: [n[1], n[2]],
     }
 }
 
@@ -368,15 +362,14 @@ fn wheel_modes_are_stiff_and_explicit_rk4_fails_where_sdirk_does_not() {
         t: 0.0,
         x: 0.0,
         v: 0.0,
-        wf: 0.0,
-        wr: 0.0,
+        w: [0.0, 0.0],
     };
     let (mut a, mut b) = (start, start);
     for _ in 0..40 {
         a = rk4(&model, Mode::Launch, &a, h);
         b = model.step(Mode::Launch, &b, h);
     }
-    let kf = |s: &State| regularised_slip(r * s.wf, s.v, DEFAULT_SLIP_EPS);
+    let kf = |s: &State| regularised_slip(r * s.w[0], s.v, DEFAULT_SLIP_EPS);
     let mut c = start;
     for _ in 0..2000 {
         c = model.step(Mode::Launch, &c, h / 50.0);
@@ -394,7 +387,7 @@ fn wheel_modes_are_stiff_and_explicit_rk4_fails_where_sdirk_does_not() {
 
 #[test]
 fn converges_at_ten_times_the_resolution() {
-    // SPEC §4.6 asks 0.05 %; the wet 8° FWD run spins its wheels for 5 s.
+    // docs/model.md §11 asks 0.05 %; the wet 8° FWD run spins its wheels for 5 s.
     let car = generic_car();
     let tyre = mf("wet");
     let road = road_of(&tyre, deg(8.0));
@@ -483,7 +476,7 @@ fn without_wheel_spin_matches_the_quasi_static_run_within_two_percent() {
 fn with_wheel_spin_never_faster_than_the_quasi_static_bound() {
     // The bound: the quasi-static run with every tyre at the curve's peak
     // at every instant and no rotating inertia to pay (γ = 1, the
-    // tyre-limited acceleration of SPEC §4.6's note). The quasi-static
+    // tyre-limited acceleration of docs/model.md §11's note). The quasi-static
     // adhesion limit bounds the tractive force *including* the driven
     // axle's rolling resistance (F ≤ μ W_r with m a = F − f W − …), while
     // the slip model's μ(κ) F_z is the ground force net of it (the rolling
@@ -593,7 +586,7 @@ fn ideal_awd_splits_by_the_normal_loads() {
         ..SlipOptions::new(tyre)
     };
     let r = slip_run(&car, &road, &o, &so);
-    assert_eq!(r.split, Split::LoadProportional);
+    assert_eq!(r.split(), Split::LoadProportional);
     for s in &r.samples[1..] {
         assert!((s.front_share - s.fz_front / (s.fz_front + s.fz_rear)).abs() < 1e-12);
     }
