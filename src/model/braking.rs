@@ -57,13 +57,6 @@ pub enum BrakeError {
         /// m/s
         speed: f64,
     },
-    /// A quantity that must be finite and in range is not.
-    Invalid {
-        /// Which quantity.
-        what: &'static str,
-        /// Its value.
-        value: f64,
-    },
 }
 
 impl fmt::Display for BrakeError {
@@ -74,7 +67,6 @@ impl fmt::Display for BrakeError {
                 "the brakes cannot slow the vehicle to {:.1} km/h on this road: the downhill force exceeds brakes, rolling resistance and drag",
                 speed * 3.6
             ),
-            BrakeError::Invalid { what, value } => write!(f, "invalid {what}: {value}"),
         }
     }
 }
@@ -258,12 +250,11 @@ const QUAD_TOL: f64 = 1e-13;
 /// absurd vehicle whose integrand is nearly singular.
 const QUAD_DEPTH: u32 = 18;
 
-fn check(what: &'static str, value: f64, ok: bool) -> Result<(), BrakeError> {
-    if value.is_finite() && ok {
-        Ok(())
-    } else {
-        Err(BrakeError::Invalid { what, value })
-    }
+/// Asserts, in debug builds, that a quantity is finite and in range: the
+/// vehicle reader and the command line enforce these ranges before a
+/// calculation, so the core checks its contract only while testing.
+fn debug_check(what: &'static str, value: f64, ok: bool) {
+    debug_assert!(value.is_finite() && ok, "{what} out of range: {value}");
 }
 
 /// Adaptive Gauss–Legendre: a panel is accepted when it agrees with the sum
@@ -413,10 +404,10 @@ impl Vehicle {
     /// smaller is `F_b,max`. Both equal `μ W cos θ` at the ideal share, the
     /// front one falls and the rear one rises with φ, so η_b ≤ 1 and the
     /// front locks first exactly when φ exceeds the ideal share.
-    pub fn lock_up(&self, road: &Road, v: f64) -> Result<LockUpAnalysis, BrakeError> {
-        check("adhesion coefficient mu", road.mu, road.mu > 0.0)?;
-        check("grade", road.grade, true)?;
-        check("speed", v, true)?;
+    pub fn lock_up(&self, road: &Road, v: f64) -> LockUpAnalysis {
+        debug_check("adhesion coefficient mu", road.mu, road.mu > 0.0);
+        debug_check("grade", road.grade, true);
+        debug_check("speed", v, true);
         let b = &self.body;
         let (s, c) = road.sin_cos();
         let w = self.weight();
@@ -434,7 +425,7 @@ impl Vehicle {
             None if lift < limit => (lift, LockUp::Front, lift),
             None => (limit, LockUp::Both, mu * (a_f + h * limit) / l),
             Some(phi) => {
-                check("brake front share", phi, (0.0..=1.0).contains(&phi))?;
+                debug_check("brake front share", phi, (0.0..=1.0).contains(&phi));
                 let front_den = phi * l - mu * h;
                 let front = if front_den > 0.0 {
                     mu * a_f / front_den
@@ -453,7 +444,7 @@ impl Vehicle {
                 (fb, locks, phi * fb)
             }
         };
-        Ok(LockUpAnalysis {
+        LockUpAnalysis {
             ideal_front_share: ideal,
             front_share: self.brakes.front_share,
             locks_first,
@@ -465,7 +456,7 @@ impl Vehicle {
             decel: (brake_force + f * w * c + w * s) / b.mass,
             // min(front, rear) ≤ μ W cos θ; the clamp only removes rounding.
             braking_efficiency: (brake_force / limit).min(1.0),
-        })
+        }
     }
 
     /// A stop on `road` (docs/model.md §9): lock-up analysis at
@@ -473,27 +464,27 @@ impl Vehicle {
     /// `build_up_time`) and full braking integrated exactly over speed,
     /// `ds = γ_b m v dv / D(v)`, `dt = γ_b m dv / D(v)`.
     pub fn brake(&self, road: &Road, opts: &BrakeOptions) -> Result<BrakeResult, BrakeError> {
-        check("initial speed", opts.from, opts.from >= 0.0)?;
-        check(
+        debug_check("initial speed", opts.from, opts.from >= 0.0);
+        debug_check(
             "final speed",
             opts.to,
             opts.to >= 0.0 && opts.to <= opts.from,
-        )?;
-        check(
+        );
+        debug_check(
             "reaction time",
             opts.reaction_time,
             opts.reaction_time >= 0.0,
-        )?;
-        check(
+        );
+        debug_check(
             "brake build-up time",
             opts.build_up_time,
             opts.build_up_time >= 0.0,
-        )?;
-        check("wind speed", road.wind, true)?;
-        let lock_up = self.lock_up(road, opts.from)?;
+        );
+        debug_check("wind speed", road.wind, true);
+        let lock_up = self.lock_up(road, opts.from);
         let eta = match opts.braking_efficiency {
             Some(e) => {
-                check("braking efficiency", e, e > 0.0 && e <= 1.0)?;
+                debug_check("braking efficiency", e, e > 0.0 && e <= 1.0);
                 e
             }
             None => lock_up.braking_efficiency,
@@ -536,7 +527,7 @@ impl Vehicle {
         speeds
             .iter()
             .map(|&speed| {
-                check("speed", speed, true)?;
+                debug_check("speed", speed, true);
                 if speed < opts.to {
                     return Ok(BrakeRow {
                         speed,
@@ -578,8 +569,8 @@ impl Vehicle {
         adhesion_max: f64,
         steps: usize,
     ) -> Result<BrakeForceDiagram, BrakeError> {
-        check("adhesion range", adhesion_max, adhesion_max >= 0.0)?;
-        let lock_up = self.lock_up(road, v)?;
+        debug_check("adhesion range", adhesion_max, adhesion_max >= 0.0);
+        let lock_up = self.lock_up(road, v);
         let b = &self.body;
         let (s, c) = road.sin_cos();
         let w = self.weight();
@@ -848,7 +839,7 @@ mod tests {
         // φ F_b = 8962.6 = 0.9 · 9958.5. Decel (11203.3 + 0.012 · 13734) / 1400 = 8.1200 m/s².
         let mut car = generic_car();
         car.brakes.front_share = Some(0.80);
-        let a = car.lock_up(&Road::level(0.9), 0.0).unwrap();
+        let a = car.lock_up(&Road::level(0.9), 0.0);
         assert!(
             (a.ideal_front_share - 0.742_923).abs() < 1e-6,
             "{}",
@@ -875,7 +866,7 @@ mod tests {
         // W_r = (13734 · 1.1634 − 0.55 · 6997.7) / 2.6 = 4665.1 N; 0.6 F_b = 4198.6 = 0.9 W_r.
         let mut car = generic_car();
         car.brakes.front_share = Some(0.40);
-        let a = car.lock_up(&Road::level(0.9), 0.0).unwrap();
+        let a = car.lock_up(&Road::level(0.9), 0.0);
         assert_eq!(a.locks_first, LockUp::Rear);
         assert!(
             (a.braking_efficiency - 1.1634 / 2.055).abs() < 1e-12,
@@ -913,7 +904,7 @@ mod tests {
             reference_speed: 147.0 * 0.3048,
         };
         let v = 80.0 * 0.44704;
-        let a = car.lock_up(&Road::level(0.60), v).unwrap();
+        let a = car.lock_up(&Road::level(0.60), v);
         assert!(
             (a.ideal_front_share - 0.748_316).abs() < 1e-6,
             "{}",
@@ -934,7 +925,7 @@ mod tests {
         let level = (1.43 + 0.55 * (0.8 + 0.012)) / 2.6;
         for grade in [-0.15, -0.05, 0.0, 0.07, 0.2] {
             let road = Road::level(0.8).with_grade(grade);
-            let a = car.lock_up(&road, 10.0).unwrap();
+            let a = car.lock_up(&road, 10.0);
             assert!((a.ideal_front_share - level).abs() < 1e-15);
             assert_eq!(a.locks_first, LockUp::Both);
             assert_eq!(a.braking_efficiency, 1.0);
@@ -949,13 +940,13 @@ mod tests {
     #[test]
     fn efficiency_at_most_one_and_one_at_ideal_share() {
         let road = Road::level(0.8);
-        let ideal = generic_car().lock_up(&road, 0.0).unwrap().ideal_front_share;
+        let ideal = generic_car().lock_up(&road, 0.0).ideal_front_share;
         let mut car = generic_car();
         let mut previous = None;
         for i in 1..=100 {
             let phi = i as f64 / 100.0;
             car.brakes.front_share = Some(phi);
-            let a = car.lock_up(&road, 0.0).unwrap();
+            let a = car.lock_up(&road, 0.0);
             assert!(
                 a.braking_efficiency <= 1.0 && a.braking_efficiency > 0.0,
                 "{phi}"
@@ -977,14 +968,14 @@ mod tests {
             previous = Some((phi, a.braking_efficiency));
         }
         car.brakes.front_share = Some(ideal);
-        let a = car.lock_up(&road, 0.0).unwrap();
+        let a = car.lock_up(&road, 0.0);
         assert_eq!(a.locks_first, LockUp::Both);
         assert!((a.braking_efficiency - 1.0).abs() < 1e-12);
         // Within the tolerance still "both"; outside it not.
         car.brakes.front_share = Some(ideal + 0.5e-6);
-        assert_eq!(car.lock_up(&road, 0.0).unwrap().locks_first, LockUp::Both);
+        assert_eq!(car.lock_up(&road, 0.0).locks_first, LockUp::Both);
         car.brakes.front_share = Some(ideal + 2e-6);
-        assert_eq!(car.lock_up(&road, 0.0).unwrap().locks_first, LockUp::Front);
+        assert_eq!(car.lock_up(&road, 0.0).locks_first, LockUp::Front);
     }
 
     #[test]
@@ -1071,7 +1062,7 @@ mod tests {
         // front, and no load is negative.
         let mut v = generic_car();
         v.body.cg_height = 1.3;
-        let a = v.lock_up(&Road::level(2.0), 0.0).unwrap();
+        let a = v.lock_up(&Road::level(2.0), 0.0);
         let want = 13734.0 * (1.17 - 0.012 * 1.3) / 1.3;
         assert!((a.brake_force - want).abs() < 1e-6, "{}", a.brake_force);
         assert!(a.rear_load.abs() < 1e-9 && a.front_load > 0.0);
@@ -1103,10 +1094,17 @@ mod tests {
             braking_efficiency: Some(1.5),
             ..stop(100.0)
         };
-        assert!(matches!(
-            no_drag().brake(&Road::level(0.8), &bad),
-            Err(BrakeError::Invalid { .. })
-        ));
+        assert_panics_in_debug(move || no_drag().brake(&Road::level(0.8), &bad));
+    }
+
+    /// A broken contract of the core (an input outside the range the
+    /// command line and the vehicle reader enforce) is a panic in debug
+    /// builds, never a second error path.
+    fn assert_panics_in_debug<T>(f: impl FnOnce() -> T + std::panic::UnwindSafe) {
+        let r = std::panic::catch_unwind(f);
+        if cfg!(debug_assertions) {
+            assert!(r.is_err(), "expected a debug assertion");
+        }
     }
 
     #[test]
@@ -1292,7 +1290,7 @@ mod tests {
     }
 
     #[test]
-    fn bad_inputs_are_errors_not_panics() {
+    fn out_of_range_inputs_are_debug_assertions() {
         let car = generic_car();
         let road = Road::level(0.8);
         for opts in [
@@ -1313,13 +1311,13 @@ mod tests {
                 ..stop(100.0)
             },
         ] {
-            assert!(
-                matches!(car.brake(&road, &opts), Err(BrakeError::Invalid { .. })),
-                "{opts:?}"
-            );
+            let car = car.clone();
+            assert_panics_in_debug(move || car.brake(&road, &opts));
         }
-        assert!(car.brake(&Road::level(0.0), &stop(100.0)).is_err());
-        assert!(car.brake(&Road::level(f64::NAN), &stop(100.0)).is_err());
+        for mu in [0.0, f64::NAN] {
+            let car = car.clone();
+            assert_panics_in_debug(move || car.brake(&Road::level(mu), &stop(100.0)));
+        }
         let r = car.brake(&road, &stop(0.0)).unwrap();
         assert_eq!((r.braking_distance, r.braking_time), (0.0, 0.0));
         assert!(BrakeError::CannotStop { speed: 0.0 }

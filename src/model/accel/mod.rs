@@ -133,36 +133,42 @@ impl Default for AccelOptions {
 }
 
 impl AccelOptions {
-    pub(crate) fn validate(&self) -> Result<(), AccelError> {
-        let bad = |name, value, expected| {
-            Err(AccelError::InvalidOption {
-                name,
-                value,
-                expected,
-            })
-        };
+    /// The first option outside its range, with the range expected. The
+    /// command line enforces these ranges before a run starts; the core
+    /// only asserts them in debug builds.
+    pub fn invalid(&self) -> Option<(&'static str, f64, &'static str)> {
         if !(self.from.is_finite() && self.from >= 0.0) {
-            return bad("from", self.from, "a finite speed of 0 or more");
+            return Some(("from", self.from, "a finite speed of 0 or more"));
         }
         if let Some(to) = self.to {
             if !(to.is_finite() && to > self.from) {
-                return bad("to", to, "a finite speed above the start speed");
+                return Some(("to", to, "a finite speed above the start speed"));
             }
         }
         if let Some(t) = self.time_limit {
             if !(t.is_finite() && t > 0.0) {
-                return bad("time_limit", t, "a finite time above 0");
+                return Some(("time_limit", t, "a finite time above 0"));
             }
         }
         if let Some(d) = self.distance_limit {
             if !(d.is_finite() && d > 0.0) {
-                return bad("distance_limit", d, "a finite distance above 0");
+                return Some(("distance_limit", d, "a finite distance above 0"));
             }
         }
         if !(self.dt >= MIN_DT && self.dt <= MAX_DT) {
-            return bad("dt", self.dt, "a step between 1e-4 s and 1 s");
+            return Some(("dt", self.dt, "a step between 1e-4 s and 1 s"));
         }
-        Ok(())
+        None
+    }
+
+    /// Asserts, in debug builds, that every option is in its range: a
+    /// caller's contract, not a second error path.
+    pub(crate) fn debug_validate(&self) {
+        debug_assert!(
+            self.invalid().is_none(),
+            "acceleration option out of range: {:?}",
+            self.invalid()
+        );
     }
 }
 
@@ -557,7 +563,7 @@ impl Vehicle {
     /// slipping; a motor from 0 rpm), shifts up by `opts.shift` (no shifts
     /// with a held gear), and ends as [`Outcome`] says.
     pub fn accelerate(&self, road: &Road, opts: &AccelOptions) -> Result<AccelRun, AccelError> {
-        opts.validate()?;
+        opts.debug_validate();
         let g0 = self.starting_gear(road, opts)?;
         let gears = self.transmission.gears();
         let model = QuasiStatic {

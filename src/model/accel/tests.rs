@@ -963,12 +963,17 @@ fn bad_requests_are_errors_naming_the_problem() {
             ..opts()
         },
     ] {
-        let e = err(o);
-        assert!(
-            matches!(e, AccelError::InvalidOption { .. }) && !e.to_string().is_empty(),
-            "{o:?}"
-        );
+        // Out of range: named by `invalid`, and a broken contract (a panic)
+        // in debug builds rather than a second error path.
+        assert!(o.invalid().is_some(), "{o:?}");
+        #[cfg(debug_assertions)]
+        {
+            let (car, road) = (car.clone(), road);
+            let run = std::panic::catch_unwind(move || car.accelerate(&road, &o));
+            assert!(run.is_err(), "{o:?}");
+        }
     }
+    assert_eq!(opts().invalid(), None);
     let mut no_gears = car.clone();
     no_gears.transmission.gear_ratios.clear();
     assert_eq!(

@@ -69,7 +69,7 @@ mod output;
 #[cfg(test)]
 mod tests;
 
-pub use output::{share_grid, SplitPoint, SplitSweep};
+pub use output::{SplitPoint, SplitSweep};
 
 /// Default integration step of the slip model, s. The SDIRK method is
 /// second order; at this step the 100 m time changes by less than 1e-4
@@ -134,14 +134,9 @@ impl SlipOptions {
         }
     }
 
-    fn validate(&self) -> Result<(), AccelError> {
-        let bad = |name, value, expected| {
-            Err(AccelError::InvalidOption {
-                name,
-                value,
-                expected,
-            })
-        };
+    /// The first option outside its range, with the range expected; the
+    /// command line and the vehicle reader enforce these before a run.
+    pub fn invalid(&self) -> Option<(&'static str, f64, &'static str)> {
         let t = &self.tyre;
         for (name, x) in [
             ("magic_formula.B", t.b),
@@ -150,26 +145,35 @@ impl SlipOptions {
             ("magic_formula.E", t.e),
         ] {
             if !x.is_finite() {
-                return bad(name, x, "a finite Magic Formula coefficient");
+                return Some((name, x, "a finite Magic Formula coefficient"));
             }
         }
         if let Some(s) = self.front_share {
             if !(0.0..=1.0).contains(&s) {
-                return bad("front_share", s, "a front torque share in [0, 1]");
+                return Some(("front_share", s, "a front torque share in [0, 1]"));
             }
         }
         if let Some(j) = self.wheel_inertia {
             if !(j.is_finite() && j > 0.0) {
-                return bad("wheel_inertia", j, "a finite inertia above 0 kg m^2");
+                return Some(("wheel_inertia", j, "a finite inertia above 0 kg m^2"));
             }
         }
         if !(self.eps.is_finite() && self.eps > 0.0) {
-            return bad("eps", self.eps, "a finite regularisation speed above 0");
+            return Some(("eps", self.eps, "a finite regularisation speed above 0"));
         }
         if !(self.dt >= MIN_SLIP_DT && self.dt <= MAX_SLIP_DT) {
-            return bad("dt", self.dt, "a step between 1e-5 s and 0.01 s");
+            return Some(("dt", self.dt, "a step between 1e-5 s and 0.01 s"));
         }
-        Ok(())
+        None
+    }
+
+    /// Asserts, in debug builds, that every option is in its range.
+    fn debug_validate(&self) {
+        debug_assert!(
+            self.invalid().is_none(),
+            "slip option out of range: {:?}",
+            self.invalid()
+        );
     }
 }
 
@@ -691,8 +695,8 @@ impl Vehicle {
         opts: &AccelOptions,
         slip: &SlipOptions,
     ) -> Result<SlipRun, AccelError> {
-        opts.validate()?;
-        slip.validate()?;
+        opts.debug_validate();
+        slip.debug_validate();
         let model = Model::new(self, road, slip);
         let veh = &model.vehicle;
         let v0 = opts.from;

@@ -37,37 +37,6 @@ impl SplitSweep {
     }
 }
 
-/// The shares `start, start + step, …` up to `end` (within a rounding
-/// error), each in [0, 1]: the grid of `--split-sweep start:end:step`.
-pub fn share_grid(start: f64, end: f64, step: f64) -> Result<Vec<f64>, AccelError> {
-    let bad = |name, value, expected| {
-        Err(AccelError::InvalidOption {
-            name,
-            value,
-            expected,
-        })
-    };
-    if !(0.0..=1.0).contains(&start) {
-        return bad("split_sweep.start", start, "a front share in [0, 1]");
-    }
-    if !((0.0..=1.0).contains(&end) && end >= start) {
-        return bad("split_sweep.end", end, "a front share in [start, 1]");
-    }
-    if !(step.is_finite() && step > 0.0 && (end - start) / step <= 10_000.0) {
-        return bad(
-            "split_sweep.step",
-            step,
-            "a step above 0 giving at most 10 000 runs",
-        );
-    }
-    let n = ((end - start) / step + 1e-9).floor() as usize;
-    // Multiply rather than accumulate, so 0:1:0.05 gives 0.35, not 0.35000000000000003.
-    Ok((0..=n)
-        .map(|k| ((start + step * k as f64) * 1e12).round() / 1e12)
-        .map(|s| s.min(1.0))
-        .collect())
-}
-
 impl Vehicle {
     /// One slip run per front torque share, each timed at the end mark of
     /// `opts`: the distance limit if set, else the end speed `to` (one of
@@ -80,13 +49,10 @@ impl Vehicle {
         slip: &SlipOptions,
         shares: &[f64],
     ) -> Result<SplitSweep, AccelError> {
-        if opts.distance_limit.is_none() && opts.to.is_none() {
-            return Err(AccelError::InvalidOption {
-                name: "split_sweep",
-                value: f64::NAN,
-                expected: "an end mark: a distance limit or an end speed",
-            });
-        }
+        debug_assert!(
+            opts.distance_limit.is_some() || opts.to.is_some(),
+            "a split sweep needs an end mark: a distance limit or an end speed"
+        );
         let point = |share: f64| -> Result<SplitPoint, AccelError> {
             let so = SlipOptions {
                 front_share: Some(share),

@@ -689,11 +689,17 @@ fn the_same_option_errors_as_the_quasi_static_run() {
             ..so
         },
     ] {
-        assert!(matches!(
-            car.accelerate_slip(&road, &AccelOptions::default(), &bad),
-            Err(AccelError::InvalidOption { .. })
-        ));
+        assert!(bad.invalid().is_some(), "{bad:?}");
+        #[cfg(debug_assertions)]
+        {
+            let (car, road) = (car.clone(), road);
+            let run = std::panic::catch_unwind(move || {
+                car.accelerate_slip(&road, &AccelOptions::default(), &bad)
+            });
+            assert!(run.is_err(), "{bad:?}");
+        }
     }
+    assert_eq!(so.invalid(), None);
 }
 
 // --------------------------------------------------------------------- outputs
@@ -735,14 +741,6 @@ fn marks_and_resampling_agree_with_the_samples() {
 
 #[test]
 fn split_sweep_picks_the_fastest_share() {
-    assert_eq!(
-        share_grid(0.0, 1.0, 0.25).unwrap(),
-        vec![0.0, 0.25, 0.5, 0.75, 1.0]
-    );
-    assert_eq!(share_grid(0.0, 1.0, 0.05).unwrap()[7], 0.35);
-    assert!(share_grid(0.5, 0.2, 0.1).is_err());
-    assert!(share_grid(0.0, 1.2, 0.1).is_err());
-    assert!(share_grid(0.0, 1.0, 0.0).is_err());
     let car = generic_car();
     let tyre = mf("wet");
     let road = road_of(&tyre, deg(8.0));
@@ -750,14 +748,21 @@ fn split_sweep_picks_the_fastest_share() {
         dt: 5e-3,
         ..SlipOptions::new(tyre)
     };
-    assert!(car
-        .split_sweep(&road, &AccelOptions::default(), &so, &[0.5])
-        .is_err());
+    // Without an end mark the sweep has nothing to time: a broken
+    // contract, asserted in debug builds.
+    #[cfg(debug_assertions)]
+    {
+        let (car, road) = (car.clone(), road);
+        let sweep = std::panic::catch_unwind(move || {
+            car.split_sweep(&road, &AccelOptions::default(), &so, &[0.5])
+        });
+        assert!(sweep.is_err());
+    }
     let o = AccelOptions {
         distance_limit: Some(100.0),
         ..Default::default()
     };
-    let shares = share_grid(0.0, 1.0, 0.5).unwrap();
+    let shares = [0.0, 0.5, 1.0];
     let sw = car.split_sweep(&road, &o, &so, &shares).unwrap();
     let times: Vec<f64> = sw.points.iter().map(|p| p.time.expect("100 m")).collect();
     let best = sw.best.unwrap();
