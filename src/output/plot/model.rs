@@ -1,0 +1,303 @@
+//! The figure model: what a diagram shows, independent of how it is drawn.
+//!
+//! A command describes its diagram as a [`Figure`] (one or more [`Chart`]
+//! panels, each a list of [`Series`] with a [`Style`], and [`Note`]s) and
+//! hands it to [`super::render_png`]. Nothing here knows about vehicles,
+//! commands, pixels or the drawing library.
+
+/// Gear colours, in gear order (gear 1 is `PALETTE[0]`); more gears than
+/// colours wrap around. Tableau 10 with its grey replaced by teal, so no gear
+/// looks like the neutral black of resistance and limit lines or like the
+/// grey of anti-aliased text.
+pub const PALETTE: [(u8, u8, u8); 10] = [
+    (31, 119, 180),  // blue
+    (255, 127, 14),  // orange
+    (44, 160, 44),   // green
+    (214, 39, 40),   // red
+    (148, 103, 189), // purple
+    (140, 86, 75),   // brown
+    (227, 119, 194), // pink
+    (0, 128, 128),   // teal
+    (188, 189, 34),  // olive
+    (23, 190, 207),  // cyan
+];
+
+/// Colour of resistance curves, limits and other reference lines.
+pub const NEUTRAL: (u8, u8, u8) = (0, 0, 0);
+
+/// Image size of a single chart, in pixels.
+pub const DEFAULT_SIZE: (u32, u32) = (1200, 800);
+
+/// Largest accepted image side, in pixels (bounds the memory a figure takes).
+pub const MAX_SIDE: u32 = 4000;
+
+/// A line or marker colour.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Colour {
+    /// `PALETTE[i % PALETTE.len()]`.
+    Palette(usize),
+    Rgb(u8, u8, u8),
+}
+
+impl Colour {
+    /// The colour of gear `gear` (1 = first gear).
+    pub fn gear(gear: usize) -> Colour {
+        Colour::Palette(gear.saturating_sub(1))
+    }
+
+    pub fn rgb(self) -> (u8, u8, u8) {
+        match self {
+            Colour::Palette(i) => PALETTE[i % PALETTE.len()],
+            Colour::Rgb(r, g, b) => (r, g, b),
+        }
+    }
+}
+
+/// How the points of a series are joined.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Line {
+    Solid,
+    /// Resistance curves and limits.
+    Dashed,
+    Dotted,
+    /// Markers only.
+    None,
+}
+
+/// A symbol drawn at every point of a series.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Marker {
+    Circle,
+    Square,
+    Triangle,
+    Cross,
+}
+
+/// The look of a series.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Style {
+    pub colour: Colour,
+    pub line: Line,
+    /// Line width in pixels.
+    pub width: u32,
+    pub marker: Option<Marker>,
+    /// Marker radius in pixels.
+    pub marker_size: u32,
+    /// Draw as a staircase: each value holds from its x to the next point's
+    /// x, then the line steps (AASHTO design values).
+    pub step: bool,
+    /// Shade the area between the curve and y = 0 for x in `[x0, x1]`
+    /// (the acceleration time under a 1/a curve).
+    pub fill: Option<(f64, f64)>,
+}
+
+impl Style {
+    /// A solid line of the given colour.
+    pub fn new(colour: Colour) -> Style {
+        Style {
+            colour,
+            line: Line::Solid,
+            width: 3,
+            marker: None,
+            marker_size: 7,
+            step: false,
+            fill: None,
+        }
+    }
+
+    /// A solid line in the colour of gear `gear` (1 = first gear).
+    pub fn gear(gear: usize) -> Style {
+        Style::new(Colour::gear(gear))
+    }
+
+    /// A dashed neutral line: resistances, limits.
+    pub fn reference() -> Style {
+        let (r, g, b) = NEUTRAL;
+        Style::new(Colour::Rgb(r, g, b)).dashed()
+    }
+
+    pub fn dashed(mut self) -> Style {
+        self.line = Line::Dashed;
+        self
+    }
+
+    pub fn dotted(mut self) -> Style {
+        self.line = Line::Dotted;
+        self
+    }
+
+    pub fn width(mut self, width: u32) -> Style {
+        self.width = width;
+        self
+    }
+
+    /// Markers at the points, keeping the line.
+    pub fn marker(mut self, marker: Marker) -> Style {
+        self.marker = Some(marker);
+        self
+    }
+
+    /// Markers at the points and no line (a top-speed point).
+    pub fn points(mut self, marker: Marker) -> Style {
+        self.marker = Some(marker);
+        self.line = Line::None;
+        self
+    }
+
+    pub fn step(mut self) -> Style {
+        self.step = true;
+        self
+    }
+
+    /// Shade the area under the curve from `x0` to `x1`.
+    pub fn fill(mut self, x0: f64, x1: f64) -> Style {
+        self.fill = Some((x0.min(x1), x0.max(x1)));
+        self
+    }
+}
+
+/// One curve. A point with a non-finite coordinate (NaN) is a gap: the curve
+/// is not defined there and the line breaks.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Series {
+    /// Legend entry; an empty name keeps the series out of the legend.
+    pub name: String,
+    pub points: Vec<(f64, f64)>,
+    pub style: Style,
+}
+
+impl Series {
+    pub fn new(name: impl Into<String>, points: Vec<(f64, f64)>, style: Style) -> Series {
+        Series {
+            name: name.into(),
+            points,
+            style,
+        }
+    }
+}
+
+/// A text label at a data point (a top speed, a crossing).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Note {
+    pub at: (f64, f64),
+    pub text: String,
+}
+
+/// Where the legend goes. `Auto` picks the corner that hides the fewest
+/// drawn points.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Legend {
+    #[default]
+    Auto,
+    UpperRight,
+    UpperLeft,
+    LowerRight,
+    LowerLeft,
+    Hidden,
+}
+
+/// One set of axes.
+#[derive(Clone, Debug, PartialEq, Default)]
+pub struct Chart {
+    pub title: String,
+    /// Conditions of the run (surface, grade, wind); empty for none.
+    pub subtitle: String,
+    /// Axis names with units, e.g. `speed (km/h)`.
+    pub x_label: String,
+    pub y_label: String,
+    /// Drawn in order; the legend lists them in the same order.
+    pub series: Vec<Series>,
+    pub notes: Vec<Note>,
+    /// Fixed axis ranges; `None` fits the data (from 0 where the data are
+    /// all of one sign and not far from 0, with a little headroom, rounded
+    /// out to a tick).
+    pub x_range: Option<(f64, f64)>,
+    pub y_range: Option<(f64, f64)>,
+    /// Fixed tick spacings (1 for gear numbers); `None` picks 1, 2 or 5
+    /// times a power of ten.
+    pub x_step: Option<f64>,
+    pub y_step: Option<f64>,
+    pub legend: Legend,
+}
+
+impl Chart {
+    pub fn new(
+        title: impl Into<String>,
+        x_label: impl Into<String>,
+        y_label: impl Into<String>,
+    ) -> Chart {
+        Chart {
+            title: title.into(),
+            x_label: x_label.into(),
+            y_label: y_label.into(),
+            ..Chart::default()
+        }
+    }
+
+    pub fn push(&mut self, series: Series) {
+        self.series.push(series);
+    }
+}
+
+/// How the panels of a figure are arranged.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Layout {
+    /// Top to bottom, equal heights.
+    #[default]
+    Stacked,
+    /// Left to right, equal widths.
+    SideBySide,
+}
+
+/// A whole image: one or more charts.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Figure {
+    pub panels: Vec<Chart>,
+    pub layout: Layout,
+    /// Give every panel the same x range (stacked panels against time); the
+    /// x-axis name is then written under the last panel only.
+    pub share_x: bool,
+    /// Image size in pixels (width, height).
+    pub size: (u32, u32),
+}
+
+impl Figure {
+    /// One chart at the default size.
+    pub fn single(chart: Chart) -> Figure {
+        Figure {
+            panels: vec![chart],
+            layout: Layout::Stacked,
+            share_x: false,
+            size: DEFAULT_SIZE,
+        }
+    }
+
+    /// Panels top to bottom sharing the x axis, 1200 px wide and 500 px per
+    /// panel.
+    pub fn stacked(panels: Vec<Chart>) -> Figure {
+        let n = panels.len().max(1) as u32;
+        Figure {
+            panels,
+            layout: Layout::Stacked,
+            share_x: true,
+            size: (DEFAULT_SIZE.0, 500 * n),
+        }
+    }
+
+    /// Panels left to right, 900 px wide each and 800 px high.
+    pub fn side_by_side(panels: Vec<Chart>) -> Figure {
+        let n = panels.len().max(1) as u32;
+        Figure {
+            panels,
+            layout: Layout::SideBySide,
+            share_x: false,
+            size: (900 * n, DEFAULT_SIZE.1),
+        }
+    }
+}
+
+impl From<Chart> for Figure {
+    fn from(chart: Chart) -> Figure {
+        Figure::single(chart)
+    }
+}
