@@ -8,8 +8,11 @@
 //! embedded in the binary (no system fonts), registered on the first render
 //! only, so a run that draws no plot never parses it.
 
+mod glyphs;
 mod stroke;
 mod text;
+
+use std::cell::RefCell;
 
 use plotters::coord::ranged1d::{KeyPointHint, NoDefaultFormatting, Ranged, ValueFormatter};
 use plotters::coord::Shift;
@@ -24,6 +27,7 @@ use super::scale::{
     y_ticks_target,
 };
 use super::PlotError;
+use glyphs::{Cached, GlyphCache};
 use stroke::Raster;
 pub(super) use text::missing_glyphs;
 use text::{bold_font, drawable, ensure_font, fit_width, font, text_width};
@@ -40,7 +44,7 @@ const BACKGROUND: RGBColor = RGBColor(255, 255, 255);
 const GRID: RGBColor = RGBColor(225, 225, 225);
 const TEXT: RGBColor = RGBColor(0, 0, 0);
 
-type Area<'a> = DrawingArea<BitMapBackend<'a>, Shift>;
+type Area<'a, 'c> = DrawingArea<Cached<'c, BitMapBackend<'a>>, Shift>;
 
 /// The plotters colour of a series colour.
 fn plotters_rgb(c: Colour) -> RGBColor {
@@ -81,11 +85,15 @@ pub(super) fn render(fig: &Figure) -> Result<Vec<u8>, PlotError> {
     // at sub-pixel positions (plotters' wide lines are polygons on integer
     // vertices and look ragged); plotters then draws markers, notes and
     // legends on top.
-    let mut buf = vec![0u8; w as usize * h as usize * 3];
+    // The white background is written as the buffer is allocated (one
+    // memset; plotters' fill writes it pixel by pixel).
+    const _: () = assert!(BACKGROUND.0 == 255 && BACKGROUND.1 == 255 && BACKGROUND.2 == 255);
+    let mut buf = vec![255u8; w as usize * h as usize * 3];
+    let glyphs = RefCell::new(GlyphCache::default());
     let mut placed = Vec::with_capacity(n);
     {
-        let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
-        root.fill(&BACKGROUND).map_err(draw_err)?;
+        let root =
+            Cached::new(BitMapBackend::with_buffer(&mut buf, (w, h)), &glyphs).into_drawing_area();
         let areas = match fig.layout {
             Layout::Stacked => root.split_evenly((n, 1)),
             Layout::SideBySide => root.split_evenly((1, n)),
@@ -118,7 +126,8 @@ pub(super) fn render(fig: &Figure) -> Result<Vec<u8>, PlotError> {
     drop(raster);
 
     {
-        let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
+        let root =
+            Cached::new(BitMapBackend::with_buffer(&mut buf, (w, h)), &glyphs).into_drawing_area();
         for ((chart, at), lines) in fig.panels.iter().zip(&placed).zip(&drawn) {
             draw_overlays(&root, chart, at, lines)?;
         }
@@ -251,8 +260,8 @@ impl Placed {
 
 /// Title, subtitle, grid, axes and shaded areas of one panel.
 fn draw_frame(
-    root: &Area<'_>,
-    area: &Area<'_>,
+    root: &Area<'_, '_>,
+    area: &Area<'_, '_>,
     chart: &Chart,
     frame: Frame,
     show_x_label: bool,
@@ -374,7 +383,7 @@ fn stroke_series(raster: &mut Raster<'_>, chart: &Chart, at: &Placed) -> Vec<Vec
 
 /// Markers, notes and the legend of one panel.
 fn draw_overlays(
-    root: &Area<'_>,
+    root: &Area<'_, '_>,
     chart: &Chart,
     at: &Placed,
     drawn: &[Vec<(i32, i32)>],
@@ -417,7 +426,7 @@ fn draw_overlays(
 }
 
 fn draw_path(
-    area: &Area<'_>,
+    area: &Area<'_, '_>,
     pts: &[(i32, i32)],
     line: Line,
     stroke: ShapeStyle,
@@ -452,7 +461,7 @@ fn draw_path(
 }
 
 fn draw_marker(
-    area: &Area<'_>,
+    area: &Area<'_, '_>,
     (x, y): (i32, i32),
     marker: Marker,
     size: u32,
@@ -501,7 +510,7 @@ fn legend_row() -> i32 {
 }
 
 fn draw_legend(
-    area: &Area<'_>,
+    area: &Area<'_, '_>,
     chart: &Chart,
     drawn: &[Vec<(i32, i32)>],
     plot_x: std::ops::Range<i32>,

@@ -2,24 +2,50 @@
 //! positions on an RGB buffer (plotters' wide lines are polygons on integer
 //! vertices and look ragged).
 
+/// Side of a coverage tile, in pixels (a power of two): 32 x 32 `f32`
+/// values are 4 kB, one page of memory.
+const TILE: usize = 32;
+const TILE_SHIFT: u32 = TILE.trailing_zeros();
+/// A tile not yet allocated.
+const NO_TILE: u32 = u32::MAX;
+
 /// Anti-aliased strokes on an RGB buffer. Coverage of one stroke is
 /// collected first (the maximum over its segments, so joints are not
 /// painted twice) and then blended once.
+///
+/// Coverage lives in tiles allocated where a stroke passes: a chart's
+/// curves touch a few dozen tiles, where one dense buffer of the image
+/// (4 MB at 1200 x 800) was faulted in page by page along every curve.
 pub(super) struct Raster<'a> {
     buf: &'a mut [u8],
     w: usize,
     h: usize,
-    cov: Vec<f32>,
-    touched: Vec<usize>,
+    /// Tiles across the image.
+    tiles_x: usize,
+    /// Per tile, row by row, its offset in `pool` divided by `TILE²`, or
+    /// [`NO_TILE`].
+    slot: Vec<u32>,
+    /// The coverage of the allocated tiles, `TILE²` values each; zero
+    /// outside the stroke being collected.
+    pool: Vec<f32>,
+    /// Pixels with coverage in the current stroke: index into `pool`, and
+    /// into the image.
+    touched: Vec<(u32, u32)>,
 }
 
 impl<'a> Raster<'a> {
     pub(super) fn new(buf: &'a mut [u8], w: usize, h: usize) -> Raster<'a> {
+        let tiles_x = w.div_ceil(TILE);
+        let tiles_y = h.div_ceil(TILE);
         Raster {
             buf,
             w,
             h,
-            cov: vec![0.0; w * h],
+            tiles_x,
+            slot: vec![NO_TILE; tiles_x * tiles_y],
+            // Address space for every tile, taken by the operating system
+            // only where tiles are used: the pool never moves.
+            pool: Vec::with_capacity(tiles_x * tiles_y * TILE * TILE),
             touched: Vec::new(),
         }
     }
@@ -122,40 +148,166 @@ impl<'a> Raster<'a> {
         }
         let (dx, dy) = (b.0 - a.0, b.1 - a.1);
         let ll = dx * dx + dy * dy;
+        // A multiplication per pixel, not a division; 0 for a dot.
+        let inv_ll = if ll > 0.0 { 1.0 / ll } else { 0.0 };
+        let edge = Edge::new(r);
+        let reach2 = edge.outer2;
         for y in y0 as usize..=y1 as usize {
-            for x in x0 as usize..=x1 as usize {
-                let (px, py) = (x as f64, y as f64);
-                let t = if ll > 0.0 {
-                    (((px - a.0) * dx + (py - a.1) * dy) / ll).clamp(0.0, 1.0)
-                } else {
-                    0.0
-                };
-                let d = (px - a.0 - t * dx).hypot(py - a.1 - t * dy);
-                // Box-filtered edge: full inside r - 0.5, none beyond r + 0.5.
-                let c = (r + 0.5 - d).clamp(0.0, 1.0) as f32;
-                if c > 0.0 {
-                    let i = y * self.w + x;
-                    if self.cov[i] == 0.0 {
-                        self.touched.push(i);
-                    }
-                    if c > self.cov[i] {
-                        self.cov[i] = c;
+            let py = y as f64 - a.1;
+            let ty = py * dy;
+            // Only the pixels of this row within reach of the segment.
+            let Some((lo, hi)) = row_span(a, (dx, dy), y as f64, reach2) else {
+                continue;
+            };
+            // Both ends clamped into the image, so never negative: a cast
+            // truncates (floors) and one comparison rounds up.
+            let (lo, hi) = (lo.max(x0), hi.min(x1));
+            if !(lo <= hi) {
+                continue;
+            }
+            let xa = lo as usize;
+            let xb = hi as usize + usize::from((hi as usize as f64) < hi);
+            let tiles = (y >> TILE_SHIFT) * self.tiles_x;
+            let row = (y % TILE) * TILE;
+            let mut x = xa;
+            // A tile at a time, its pool offset looked up once.
+            while x <= xb {
+                let end = xb.min(x | (TILE - 1));
+                let tile = tiles + (x >> TILE_SHIFT);
+                for x in x..=end {
+                    let px = x as f64 - a.0;
+                    let t = ((px * dx + ty) * inv_ll).clamp(0.0, 1.0);
+                    let (ex, ey) = (px - t * dx, py - t * dy);
+                    let c = edge.coverage(ex * ex + ey * ey);
+                    if c > 0.0 {
+                        let k = self.tile(tile) + row + x % TILE;
+                        let old = self.pool[k];
+                        if old == 0.0 {
+                            self.touched.push((k as u32, (y * self.w + x) as u32));
+                        }
+                        if c > old {
+                            self.pool[k] = c;
+                        }
                     }
                 }
+                x = end + 1;
             }
         }
     }
 
+    /// The offset in `pool` of tile `tile`, allocated on first use.
+    #[inline]
+    fn tile(&mut self, tile: usize) -> usize {
+        if self.slot[tile] == NO_TILE {
+            self.slot[tile] = (self.pool.len() / (TILE * TILE)) as u32;
+            self.pool.resize(self.pool.len() + TILE * TILE, 0.0);
+        }
+        self.slot[tile] as usize * TILE * TILE
+    }
+
     fn flush(&mut self, (r, g, b): (u8, u8, u8)) {
-        for &i in &self.touched {
-            let a = self.cov[i];
-            self.cov[i] = 0.0;
-            let px = &mut self.buf[3 * i..3 * i + 3];
-            for (c, v) in px.iter_mut().zip([r, g, b]) {
-                *c = (*c as f32 + (v as f32 - *c as f32) * a).round() as u8;
+        for &(k, i) in &self.touched {
+            let a = std::mem::take(&mut self.pool[k as usize]);
+            let i = 3 * i as usize;
+            for (c, v) in self.buf[i..i + 3].iter_mut().zip([r, g, b]) {
+                *c = blend(*c, v, a);
             }
         }
         self.touched.clear();
+    }
+}
+
+/// The x interval of row `y` within distance √`reach2` of the segment
+/// from `a` along `(dx, dy)`; `None` if the row passes beyond. The capsule
+/// is convex, so the interval is the union of what the row cuts from the
+/// discs at both ends and from the band between them.
+fn row_span(a: (f64, f64), (dx, dy): (f64, f64), y: f64, reach2: f64) -> Option<(f64, f64)> {
+    let mut span: Option<(f64, f64)> = None;
+    let mut join = |lo: f64, hi: f64| {
+        if lo <= hi {
+            span = Some(match span {
+                None => (lo, hi),
+                Some((l, h)) => (l.min(lo), h.max(hi)),
+            });
+        }
+    };
+    // The end discs.
+    for (cx, cy) in [a, (a.0 + dx, a.1 + dy)] {
+        let h2 = reach2 - (y - cy) * (y - cy);
+        if h2 >= 0.0 {
+            let h = h2.sqrt();
+            join(cx - h, cx + h);
+        }
+    }
+    // The band: along the segment (projection 0..=ll) and within reach of
+    // its line, both linear in x on this row.
+    let ll = dx * dx + dy * dy;
+    if ll > 0.0 {
+        let py = y - a.1;
+        let (mut lo, mut hi) = (f64::NEG_INFINITY, f64::INFINITY);
+        // 0 <= (x - a.0) dx + py dy <= ll
+        if dx != 0.0 {
+            let (u, v) = ((-py * dy) / dx, (ll - py * dy) / dx);
+            lo = lo.max(u.min(v));
+            hi = hi.min(u.max(v));
+        } else if py * dy < 0.0 || py * dy > ll {
+            return span;
+        }
+        // |(x - a.0) dy - py dx| < reach √ll
+        let w = (reach2 * ll).sqrt();
+        if dy != 0.0 {
+            let (u, v) = ((py * dx - w) / dy, (py * dx + w) / dy);
+            lo = lo.max(u.min(v));
+            hi = hi.min(u.max(v));
+        } else if (py * dx).abs() >= w {
+            return span;
+        }
+        join(a.0 + lo, a.0 + hi);
+    }
+    span
+}
+
+/// `from` moved towards `to` by the fraction `a` (0..=1), rounded to the
+/// nearest level. The result lies between the two, so it is never
+/// negative and adding ½ before truncating rounds it (without a call to
+/// the C library's `roundf`).
+fn blend(from: u8, to: u8, a: f32) -> u8 {
+    (from as f32 + (to as f32 - from as f32) * a + 0.5) as u8
+}
+
+/// The box-filtered edge of a stroke of half-width `r`: a pixel whose
+/// centre is at distance d from the stroke's centre line is covered by
+/// `r + ½ − d`, clamped to 0..=1 (fully inside r − ½, not at all beyond
+/// r + ½). Distances come squared, so the square root is taken only in
+/// the one-pixel band of the edge.
+#[derive(Clone, Copy, Debug)]
+struct Edge {
+    r: f64,
+    /// (r + ½)²: no coverage at or beyond.
+    outer2: f64,
+    /// (r − ½)² when r > ½: full coverage at or within; below 0 otherwise.
+    inner2: f64,
+}
+
+impl Edge {
+    fn new(r: f64) -> Edge {
+        let inner = r - 0.5;
+        Edge {
+            r,
+            outer2: (r + 0.5) * (r + 0.5),
+            inner2: if inner > 0.0 { inner * inner } else { -1.0 },
+        }
+    }
+
+    /// Coverage of a pixel whose centre is `d2` (squared) from the line.
+    fn coverage(&self, d2: f64) -> f32 {
+        if d2 >= self.outer2 {
+            0.0
+        } else if d2 <= self.inner2 {
+            1.0
+        } else {
+            (self.r + 0.5 - d2.sqrt()).clamp(0.0, 1.0) as f32
+        }
     }
 }
 

@@ -8,7 +8,7 @@ use plotters::prelude::*;
 
 use super::PlotError;
 
-const FONT_FAMILY: &str = "sans-serif";
+pub(super) const FONT_FAMILY: &str = "sans-serif";
 
 /// Characters of `text` that the embedded font cannot draw. Labels are
 /// drawn with these replaced by `?`.
@@ -29,6 +29,12 @@ pub(crate) fn missing_glyphs(text: &str) -> Vec<char> {
 pub(super) fn dejavu_font() -> Option<&'static ab_glyph::FontRef<'static>> {
     static FONT: OnceLock<Option<ab_glyph::FontRef<'static>>> = OnceLock::new();
     FONT.get_or_init(|| ab_glyph::FontRef::try_from_slice(dejavu::sans::regular()).ok())
+        .as_ref()
+}
+
+pub(super) fn dejavu_bold() -> Option<&'static ab_glyph::FontRef<'static>> {
+    static FONT: OnceLock<Option<ab_glyph::FontRef<'static>>> = OnceLock::new();
+    FONT.get_or_init(|| ab_glyph::FontRef::try_from_slice(dejavu::sans::bold()).ok())
         .as_ref()
 }
 

@@ -1,0 +1,219 @@
+//! Text drawn from a glyph cache. plotters' ab_glyph backend outlines and
+//! rasterises every glyph of every label it draws (each tick label, the
+//! legend, the notes); a figure uses a few dozen distinct glyphs several
+//! hundred times. [`Cached`] wraps a drawing backend and draws the text of
+//! the embedded faces itself, rasterising each (face, size, character) once
+//! and placing it exactly as plotters does, so the pixels are the same.
+
+use std::cell::RefCell;
+use std::collections::HashMap;
+
+use ab_glyph::{Font, FontRef, ScaleFont};
+use plotters_backend::text_anchor::{HPos, VPos};
+use plotters_backend::{
+    BackendColor, BackendCoord, BackendStyle, BackendTextStyle, DrawingBackend, DrawingErrorKind,
+    FontStyle,
+};
+
+use super::text::{dejavu_bold, dejavu_font, FONT_FAMILY};
+
+/// One rasterised glyph: where its rows start relative to the text's top,
+/// and its pixels with their coverage (only those above 0).
+struct Glyph {
+    y_shift: i32,
+    pixels: Vec<(i32, i32, f32)>,
+}
+
+/// Rasterised glyphs by face (bold or not), size in pixels (as bits) and
+/// character; `None` for a character without an outline (a space).
+#[derive(Default)]
+pub(super) struct GlyphCache {
+    glyphs: HashMap<(bool, u64, char), Option<Glyph>>,
+}
+
+impl GlyphCache {
+    fn glyph(&mut self, face: &FontRef<'static>, bold: bool, size: f64, c: char) -> Option<&Glyph> {
+        self.glyphs
+            .entry((bold, size.to_bits(), c))
+            .or_insert_with(|| rasterise(face, size, c))
+            .as_ref()
+    }
+}
+
+/// The glyph of `c` at `size` as plotters' ab_glyph backend draws it: the
+/// outline at the origin, its rows shifted by half the size plus the top
+/// of its pixel bounds.
+fn rasterise(face: &FontRef<'static>, size: f64, c: char) -> Option<Glyph> {
+    let font = face.as_scaled(size as f32);
+    let outlined = font.outline_glyph(font.scaled_glyph(c))?;
+    let y_shift = ((size as f32) / 2.0 + outlined.px_bounds().min.y) as i32;
+    let mut pixels = Vec::new();
+    outlined.draw(|x, y, a| {
+        if a > 0.0 {
+            pixels.push((x as i32, y as i32, a));
+        }
+    });
+    Some(Glyph { y_shift, pixels })
+}
+
+/// A drawing backend whose text in the embedded faces comes from a
+/// [`GlyphCache`]; everything else goes to the wrapped backend unchanged.
+pub(super) struct Cached<'c, B> {
+    inner: B,
+    cache: &'c RefCell<GlyphCache>,
+}
+
+impl<'c, B> Cached<'c, B> {
+    pub(super) fn new(inner: B, cache: &'c RefCell<GlyphCache>) -> Cached<'c, B> {
+        Cached { inner, cache }
+    }
+}
+
+impl<B: DrawingBackend> DrawingBackend for Cached<'_, B> {
+    type ErrorType = B::ErrorType;
+
+    fn get_size(&self) -> (u32, u32) {
+        self.inner.get_size()
+    }
+
+    fn ensure_prepared(&mut self) -> Result<(), DrawingErrorKind<B::ErrorType>> {
+        self.inner.ensure_prepared()
+    }
+
+    fn present(&mut self) -> Result<(), DrawingErrorKind<B::ErrorType>> {
+        self.inner.present()
+    }
+
+    fn draw_pixel(
+        &mut self,
+        point: BackendCoord,
+        color: BackendColor,
+    ) -> Result<(), DrawingErrorKind<B::ErrorType>> {
+        self.inner.draw_pixel(point, color)
+    }
+
+    fn draw_line<S: BackendStyle>(
+        &mut self,
+        from: BackendCoord,
+        to: BackendCoord,
+        style: &S,
+    ) -> Result<(), DrawingErrorKind<B::ErrorType>> {
+        self.inner.draw_line(from, to, style)
+    }
+
+    fn draw_rect<S: BackendStyle>(
+        &mut self,
+        upper_left: BackendCoord,
+        bottom_right: BackendCoord,
+        style: &S,
+        fill: bool,
+    ) -> Result<(), DrawingErrorKind<B::ErrorType>> {
+        self.inner.draw_rect(upper_left, bottom_right, style, fill)
+    }
+
+    fn draw_path<S: BackendStyle, I: IntoIterator<Item = BackendCoord>>(
+        &mut self,
+        path: I,
+        style: &S,
+    ) -> Result<(), DrawingErrorKind<B::ErrorType>> {
+        self.inner.draw_path(path, style)
+    }
+
+    fn draw_circle<S: BackendStyle>(
+        &mut self,
+        center: BackendCoord,
+        radius: u32,
+        style: &S,
+        fill: bool,
+    ) -> Result<(), DrawingErrorKind<B::ErrorType>> {
+        self.inner.draw_circle(center, radius, style, fill)
+    }
+
+    fn fill_polygon<S: BackendStyle, I: IntoIterator<Item = BackendCoord>>(
+        &mut self,
+        vert: I,
+        style: &S,
+    ) -> Result<(), DrawingErrorKind<B::ErrorType>> {
+        self.inner.fill_polygon(vert, style)
+    }
+
+    fn blit_bitmap(
+        &mut self,
+        pos: BackendCoord,
+        size: (u32, u32),
+        src: &[u8],
+    ) -> Result<(), DrawingErrorKind<B::ErrorType>> {
+        self.inner.blit_bitmap(pos, size, src)
+    }
+
+    fn estimate_text_size<T: BackendTextStyle>(
+        &self,
+        text: &str,
+        style: &T,
+    ) -> Result<(u32, u32), DrawingErrorKind<B::ErrorType>> {
+        self.inner.estimate_text_size(text, style)
+    }
+
+    /// plotters' own text drawing (the default of `DrawingBackend` with
+    /// its ab_glyph font data), the glyphs taken from the cache.
+    fn draw_text<T: BackendTextStyle>(
+        &mut self,
+        text: &str,
+        style: &T,
+        pos: BackendCoord,
+    ) -> Result<(), DrawingErrorKind<B::ErrorType>> {
+        let bold = match style.style() {
+            FontStyle::Normal => false,
+            FontStyle::Bold => true,
+            _ => return self.inner.draw_text(text, style, pos),
+        };
+        let face = if bold { dejavu_bold() } else { dejavu_font() };
+        let (Some(face), true) = (face, style.family().as_str() == FONT_FAMILY) else {
+            return self.inner.draw_text(text, style, pos);
+        };
+        let color = style.color();
+        if color.alpha == 0.0 {
+            return Ok(());
+        }
+        let ((min_x, min_y), (max_x, max_y)) = style
+            .layout_box(text)
+            .map_err(|e| DrawingErrorKind::FontError(Box::new(e)))?;
+        let (width, height) = (max_x - min_x, max_y - min_y);
+        let dx = match style.anchor().h_pos {
+            HPos::Left => 0,
+            HPos::Right => -width,
+            HPos::Center => -width / 2,
+        };
+        let dy = match style.anchor().v_pos {
+            VPos::Top => 0,
+            VPos::Center => -height / 2,
+            VPos::Bottom => -height,
+        };
+        let trans = style.transform();
+        let (w, h) = self.inner.get_size();
+        let size = style.size();
+        let scaled = face.as_scaled(size as f32);
+        let mut cache = self.cache.borrow_mut();
+        let mut x_shift = 0f32;
+        let mut prev = None;
+        for c in text.chars() {
+            // As plotters does: the kerning of the pair, by glyph ids.
+            if let Some(pc) = prev {
+                x_shift += scaled.kern(scaled.glyph_id(pc), scaled.glyph_id(c));
+            }
+            prev = Some(c);
+            if let Some(g) = cache.glyph(face, bold, size, c) {
+                let xs = x_shift as i32;
+                for &(gx, gy, a) in &g.pixels {
+                    let (x, y) = trans.transform(gx + xs + dx - min_x, gy + g.y_shift + dy - min_y);
+                    let (x, y) = (pos.0 + x, pos.1 + y);
+                    if x >= 0 && x < w as i32 && y >= 0 && y < h as i32 {
+                        self.inner.draw_pixel((x, y), color.mix(a as f64))?;
+                    }
+                }
+            }
+            x_shift += scaled.h_advance(scaled.glyph_id(c));
+        }
+        Ok(())
+    }
+}
