@@ -137,6 +137,31 @@ fn render_png_writes_the_file_and_leaves_no_temporary() {
     let _ = std::fs::remove_dir_all(dir);
 }
 
+/// The PNG goes through the writer the tables use: a link to a file is
+/// followed (the file replaced, the link kept), as for `-o`.
+#[cfg(unix)]
+#[test]
+fn render_png_follows_a_link_like_every_output() {
+    let dir = std::env::temp_dir().join(format!("vperf-plot-link-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let path = dir.join("target.png");
+    let link = dir.join("link.png");
+    std::fs::write(&path, b"old").expect("write");
+    std::os::unix::fs::symlink(&path, &link).expect("symlink");
+    let fig = Figure::single(traction_chart(2));
+    render_png(&fig, &link).expect("write through the link");
+    let meta = std::fs::symlink_metadata(&link).expect("link");
+    assert!(
+        meta.file_type().is_symlink(),
+        "the link was replaced by a file"
+    );
+    assert_eq!(
+        std::fs::read(&path).expect("target"),
+        render_png_bytes(&fig).expect("render")
+    );
+    let _ = std::fs::remove_dir_all(dir);
+}
+
 #[test]
 fn unwritable_path_is_an_error_naming_it_and_creates_nothing() {
     let dir = std::env::temp_dir().join("vperf-plot-test-no-such-dir-7f3a");

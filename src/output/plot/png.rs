@@ -3,14 +3,19 @@
 
 use super::PlotError;
 
+/// The PNG file of `w` x `h` 8-bit RGB pixels `rgb`, row by row from the
+/// top left.
 pub(super) fn encode(rgb: &[u8], w: u32, h: u32) -> Result<Vec<u8>, PlotError> {
     let mut out = Vec::new();
     {
         let mut enc = png::Encoder::new(&mut out, w, h);
         enc.set_color(png::ColorType::Rgb);
         enc.set_depth(png::BitDepth::Eight);
-        // Fast: about 0.2 ms and 180 kB for a 1200x800 chart; the default
-        // level takes 13 ms for 77 kB (release build).
+        // Fast (fdeflate): about 10 million instructions (1 ms) and 210 kB
+        // for the 1200x800 traction diagram; the default level takes 13 ms
+        // for 77 kB. Of the filters, Sub gives both the smallest file and
+        // the fewest instructions with it: Up 280 kB, Paeth 163 kB but 15 %
+        // more instructions, none 1.25 MB and twice the instructions.
         enc.set_compression(png::Compression::Fast);
         enc.set_filter(png::FilterType::Sub);
         let mut writer = enc

@@ -10,6 +10,8 @@ use super::PlotError;
 /// The (low, high) span of some values; `None` when there are none.
 pub(super) type Extent = Option<(f64, f64)>;
 
+/// The x and y extents of a chart's finite points and notes; a shaded
+/// series stretches y to 0.
 pub(super) fn data_extent(chart: &Chart) -> (Extent, Extent) {
     fn grow(e: &mut Extent, v: f64) {
         if v.is_finite() {
@@ -106,6 +108,7 @@ pub(super) fn ticks(lo: f64, hi: f64, target: usize, step: Option<f64>) -> (Vec<
     (ticks, decimals)
 }
 
+/// The label of tick `v` with `decimals` decimals; never "-0".
 pub(super) fn format_tick(v: f64, decimals: usize) -> String {
     let s = format!("{v:.decimals$}");
     // "-0" and "-0.0" from rounding a tiny negative.
@@ -119,6 +122,8 @@ pub(super) fn format_tick(v: f64, decimals: usize) -> String {
     }
 }
 
+/// `r` if it is a finite, non-empty range; else an error naming the axis
+/// and the chart.
 pub(super) fn checked_range(
     r: (f64, f64),
     axis: &str,
@@ -134,14 +139,18 @@ pub(super) fn checked_range(
     }
 }
 
+/// About one x tick per 110 pixels of width, 3 to 12.
 pub(super) fn x_ticks_target(width_px: u32) -> usize {
     (width_px / 110).clamp(3, 12) as usize
 }
 
+/// About one y tick per 80 pixels of height, 3 to 10.
 pub(super) fn y_ticks_target(height_px: u32) -> usize {
     (height_px / 80).clamp(3, 10) as usize
 }
 
+/// The x range shared by stacked panels: the first fixed one, else one
+/// fitted to the data of all panels.
 pub(super) fn shared_x_range(panels: &[Chart], width_px: u32) -> Result<(f64, f64), PlotError> {
     if let Some(c) = panels.iter().find(|c| c.x_range.is_some()) {
         let r = c.x_range.unwrap_or((0.0, 1.0));
@@ -204,5 +213,77 @@ mod tests {
         // A step that would give thousands of ticks is ignored.
         let (t, _) = ticks(0.0, 7.0, 3, Some(1e-6));
         assert!(t.len() <= 4);
+    }
+
+    /// Tick positions and decimals chosen for some ranges, worked by hand:
+    /// raw step = span / target, rounded up to 1, 2 or 5 times its decade.
+    #[test]
+    fn ticks_for_given_ranges() {
+        // 0..200 over 10: raw 20, a 2 x 10 -> step 20, 11 ticks.
+        let (t, d) = ticks(0.0, 200.0, 10, None);
+        assert_eq!(d, 0);
+        assert_eq!(t, (0..=10).map(|k| 20.0 * k as f64).collect::<Vec<_>>());
+        // -3..12 over 5: raw 3 -> 5; ticks at the multiples of 5 inside,
+        // 0, 5, 10 (-5 and 15 are outside).
+        assert_eq!(ticks(-3.0, 12.0, 5, None), (vec![0.0, 5.0, 10.0], 0));
+        // 0..0.5 over 4: raw 0.125, decade 0.1, 1.25 -> 2: step 0.2, one
+        // decimal.
+        let (t, d) = ticks(0.0, 0.5, 4, None);
+        assert_eq!((t.len(), d), (3, 1));
+        let labels: Vec<String> = t.iter().map(|&v| format_tick(v, d)).collect();
+        assert_eq!(labels, ["0.0", "0.2", "0.4"]);
+        // 1000..4500 over 7: raw 500 exactly -> 500, 8 ticks.
+        let (t, d) = ticks(1000.0, 4500.0, 7, None);
+        assert_eq!((t[0], t[7], t.len(), d), (1000.0, 4500.0, 8, 0));
+        // A fixed step of 0.5 over 0..2 is kept (4 intervals, not the
+        // target 3): 5 ticks, -floor(log10 0.5) = 1 decimal.
+        let (t, d) = ticks(0.0, 2.0, 3, Some(0.5));
+        assert_eq!((t, d), (vec![0.0, 0.5, 1.0, 1.5, 2.0], 1));
+    }
+
+    #[test]
+    fn ranges_fit_the_data_by_hand() {
+        // 0.2..9.3 with 5 % headroom: from 0 (0.2 <= 0.3 x 9.3); top
+        // 9.3 + 0.465 = 9.765; step for 9.765 / 5 = 1.95 -> 2; up to 10.
+        assert_eq!(auto_range(Some((0.2, 9.3)), 0.05, 5), (0.0, 10.0));
+        // -250..-180 stays off zero (-180 < 0.3 x -250 = -75); span 70
+        // over 7: step 10, already on ticks.
+        assert_eq!(auto_range(Some((-250.0, -180.0)), 0.0, 7), (-250.0, -180.0));
+        // Two signs: -40..60 over 5, raw 20 -> 20: -40..60.
+        assert_eq!(auto_range(Some((-40.0, 60.0)), 0.0, 5), (-40.0, 60.0));
+    }
+
+    #[test]
+    fn tick_targets_follow_the_panel_size() {
+        // 1200 / 110 = 10.9 -> 10; 800 / 80 = 10.
+        assert_eq!((x_ticks_target(1200), y_ticks_target(800)), (10, 10));
+        // Clamped: at least 3, at most 12 (x) and 10 (y).
+        assert_eq!((x_ticks_target(100), x_ticks_target(5000)), (3, 12));
+        assert_eq!((y_ticks_target(100), y_ticks_target(4000)), (3, 10));
+    }
+
+    #[test]
+    fn shared_x_range_spans_all_panels() {
+        let mut a = Chart::new("a", "t (s)", "v");
+        a.push(crate::output::plot::Series::new(
+            "",
+            vec![(0.0, 1.0), (50.0, 2.0)],
+            crate::output::plot::Style::gear(1),
+        ));
+        let mut b = Chart::new("b", "t (s)", "gear");
+        b.push(crate::output::plot::Series::new(
+            "",
+            vec![(10.0, 1.0), (180.0, 2.0)],
+            crate::output::plot::Style::gear(2),
+        ));
+        // 0..180 over 10 ticks (1200 px): step 20, 0..180.
+        let both = [a.clone(), b];
+        assert_eq!(shared_x_range(&both, 1200).unwrap(), (0.0, 180.0));
+        // A fixed range on any panel wins, and is checked.
+        let mut fixed = both.clone();
+        fixed[1].x_range = Some((0.0, 100.0));
+        assert_eq!(shared_x_range(&fixed, 1200).unwrap(), (0.0, 100.0));
+        fixed[1].x_range = Some((5.0, 5.0));
+        assert!(shared_x_range(&fixed, 1200).is_err());
     }
 }

@@ -217,3 +217,75 @@ impl<B: DrawingBackend> DrawingBackend for Cached<'_, B> {
         Ok(())
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use plotters::prelude::*;
+    use plotters::style::text_anchor::{HPos, Pos, VPos};
+    use plotters::style::FontTransform;
+
+    use crate::output::plot::raster::text::{bold_font, ensure_font, font};
+
+    const LABELS: [&str; 4] = [
+        "0.25 km/h",
+        "Tractive force \u{2013} AVAV To",
+        "force (kN)",
+        "187 km/h",
+    ];
+
+    /// Draws labels as the diagrams do (anchors, bold, the rotated y-axis
+    /// name, text running off the image), on `buf` through `backend`.
+    fn labels<B: DrawingBackend>(backend: B) {
+        let area = backend.into_drawing_area();
+        area.fill(&WHITE).unwrap();
+        let styles = [
+            font(19.0)
+                .color(&BLACK)
+                .pos(Pos::new(HPos::Left, VPos::Top)),
+            bold_font(30.0)
+                .color(&RGBColor(31, 119, 180))
+                .pos(Pos::new(HPos::Center, VPos::Center)),
+            font(22.0)
+                .transform(FontTransform::Rotate270)
+                .color(&BLACK)
+                .pos(Pos::new(HPos::Center, VPos::Top)),
+            font(19.0)
+                .color(&BLACK.mix(0.6))
+                .pos(Pos::new(HPos::Right, VPos::Bottom)),
+        ];
+        for (i, style) in styles.iter().enumerate() {
+            for (j, text) in LABELS.iter().enumerate() {
+                let at = (40 + 97 * j as i32 - 30, 30 + 61 * i as i32);
+                area.draw_text(text, style, at).unwrap();
+            }
+        }
+        area.present().unwrap();
+    }
+
+    #[test]
+    fn cached_text_has_the_pixels_plotters_draws() {
+        ensure_font().unwrap();
+        let (w, h) = (360u32, 260u32);
+        let mut plain = vec![0u8; (w * h * 3) as usize];
+        labels(BitMapBackend::with_buffer(&mut plain, (w, h)));
+        let cache = RefCell::new(GlyphCache::default());
+        let mut cached = vec![0u8; (w * h * 3) as usize];
+        labels(Cached::new(
+            BitMapBackend::with_buffer(&mut cached, (w, h)),
+            &cache,
+        ));
+        assert!(
+            plain.iter().filter(|&&v| v < 128).count() > 2000,
+            "no text drawn"
+        );
+        assert!(plain == cached, "cached glyphs differ from plotters' own");
+        // Each glyph was rasterised once per face and size: three of
+        // those (19 px regular twice, 30 px bold, 22 px regular) times the
+        // distinct characters, against 4 x 52 characters drawn.
+        let mut chars: Vec<char> = LABELS.concat().chars().collect();
+        chars.sort_unstable();
+        chars.dedup();
+        assert_eq!(cache.borrow().glyphs.len(), 3 * chars.len());
+    }
+}

@@ -162,7 +162,7 @@ impl<'a> Raster<'a> {
             // Both ends clamped into the image, so never negative: a cast
             // truncates (floors) and one comparison rounds up.
             let (lo, hi) = (lo.max(x0), hi.min(x1));
-            if !(lo <= hi) {
+            if lo > hi {
                 continue;
             }
             let xa = lo as usize;
@@ -313,4 +313,144 @@ impl Edge {
 
 fn lerp(a: (f64, f64), b: (f64, f64), t: f64) -> (f64, f64) {
     (a.0 + (b.0 - a.0) * t, a.1 + (b.1 - a.1) * t)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Distance from point p to segment a–b, the textbook way (projection
+    /// clamped to the segment, then `hypot`).
+    fn dist(p: (f64, f64), a: (f64, f64), b: (f64, f64)) -> f64 {
+        let (dx, dy) = (b.0 - a.0, b.1 - a.1);
+        let ll = dx * dx + dy * dy;
+        let t = if ll > 0.0 {
+            (((p.0 - a.0) * dx + (p.1 - a.1) * dy) / ll).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        (p.0 - a.0 - t * dx).hypot(p.1 - a.1 - t * dy)
+    }
+
+    #[test]
+    fn edge_coverage_is_the_box_filtered_edge() {
+        // Closed form: clamp(r + 1/2 - d, 0, 1).
+        for r in [0.375, 0.5, 1.0, 1.5, 2.25] {
+            let e = Edge::new(r);
+            for d in [0.0, 0.2, 0.5, 0.9, 1.0, 1.3, 1.75, 2.0, 2.5, 2.75, 3.0] {
+                let want = (r + 0.5 - d).clamp(0.0, 1.0) as f32;
+                let got = e.coverage(d * d);
+                assert!((got - want).abs() < 1e-6, "r {r} d {d}: {got} vs {want}");
+            }
+        }
+        // Worked values for a 3 px line (r = 1.5): full to d = 1, half at
+        // 1.5, none from 2.
+        let e = Edge::new(1.5);
+        assert_eq!((e.coverage(1.0), e.coverage(4.0)), (1.0, 0.0));
+        assert!((e.coverage(2.25) - 0.5).abs() < 1e-7);
+    }
+
+    #[test]
+    fn row_spans_hold_every_pixel_within_reach() {
+        // Segments of all directions and lengths (a small linear
+        // congruential sequence), including a dot and axis-parallel ones.
+        let mut seed = 12345u64;
+        let mut next = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut cases = vec![
+            ((10.3, 10.7), (10.3, 10.7)),
+            ((3.2, 8.0), (30.9, 8.0)),
+            ((12.5, 2.1), (12.5, 29.4)),
+        ];
+        for _ in 0..200 {
+            let a = (40.0 * next(), 40.0 * next());
+            let b = (a.0 + 24.0 * next() - 12.0, a.1 + 24.0 * next() - 12.0);
+            cases.push((a, b));
+        }
+        let reach = 2.0f64;
+        for (a, b) in cases {
+            for y in -5..50 {
+                let span = row_span(a, (b.0 - a.0, b.1 - a.1), y as f64, reach * reach);
+                for x in -5..50 {
+                    let p = (x as f64, y as f64);
+                    if dist(p, a, b) < reach - 1e-9 {
+                        let (lo, hi) = span.unwrap_or_else(|| panic!("{a:?}-{b:?} row {y}"));
+                        assert!(lo <= p.0 && p.0 <= hi, "{a:?}-{b:?} at {p:?}: {lo}..{hi}");
+                    }
+                }
+                // And the span is tight: its ends are within reach.
+                if let Some((lo, hi)) = span {
+                    for x in [lo, hi] {
+                        let d = dist((x, y as f64), a, b);
+                        assert!(d < reach + 1e-6, "{a:?}-{b:?} row {y}: end {x} at {d}");
+                    }
+                }
+            }
+        }
+    }
+
+    /// Black strokes on white, as darkness 0..=1 per pixel.
+    fn darkness(w: usize, h: usize, draw: impl FnOnce(&mut Raster<'_>)) -> Vec<f64> {
+        let mut buf = vec![255u8; w * h * 3];
+        let mut raster = Raster::new(&mut buf, w, h);
+        draw(&mut raster);
+        drop(raster);
+        buf.chunks(3).map(|p| 1.0 - p[0] as f64 / 255.0).collect()
+    }
+
+    #[test]
+    fn a_horizontal_line_has_its_width_in_every_column() {
+        // The box-filtered edge integrates to the width exactly: a 3 px
+        // line at y = 20.3 covers rows 19..22 by 0.7, 1, 1, 0.3.
+        let (w, h) = (100, 40);
+        let dark = darkness(w, h, |r| {
+            r.stroke(&[(10.0, 20.3), (90.0, 20.3)], 3.0, None, (0, 0, 0))
+        });
+        for x in 20..80 {
+            let col: f64 = (0..h).map(|y| dark[y * w + x]).sum();
+            assert!((col - 3.0).abs() < 4.0 / 255.0, "column {x}: {col}");
+            assert!((dark[19 * w + x] - 0.7).abs() < 1.0 / 255.0);
+            assert!((dark[22 * w + x] - 0.3).abs() < 1.0 / 255.0);
+        }
+        // Nothing beyond the round caps (radius 1.5 + 0.5 from the ends).
+        assert!((0..h).all(|y| dark[y * w + 7] == 0.0 && dark[y * w + 93] == 0.0));
+    }
+
+    #[test]
+    fn tiled_strokes_match_the_coverage_of_the_nearest_segment() {
+        // A zig-zag across many 32 px tiles, each pixel blended once with
+        // the coverage of the segment nearest to it.
+        let pts: Vec<(f64, f64)> = (0..40)
+            .map(|i| (3.0 + 4.9 * i as f64, 50.0 + 40.0 * ((i as f64) * 0.7).sin()))
+            .collect();
+        let (w, h) = (210, 100);
+        let dark = darkness(w, h, |r| r.stroke(&pts, 2.5, None, (0, 0, 0)));
+        for y in 0..h {
+            for x in 0..w {
+                let p = (x as f64, y as f64);
+                let d = pts
+                    .windows(2)
+                    .map(|s| dist(p, s[0], s[1]))
+                    .fold(f64::INFINITY, f64::min);
+                let want = (1.25 + 0.5 - d).clamp(0.0, 1.0);
+                let got = dark[y * w + x];
+                assert!(
+                    (got - want).abs() <= 1.0 / 255.0,
+                    "({x}, {y}): {got} vs {want}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn blending_rounds_to_the_nearest_level() {
+        assert_eq!(blend(255, 0, 0.5), 128); // 127.5 rounds up
+        assert_eq!(blend(0, 255, 0.3), 77); // 76.5
+        assert_eq!(blend(200, 100, 0.0), 200);
+        assert_eq!(blend(200, 100, 1.0), 100);
+    }
 }
