@@ -364,10 +364,13 @@ fn stroke_series(raster: &mut Raster<'_>, chart: &Chart, at: &Placed) -> Vec<Vec
             for part in clip_polyline(&line, at.xr, at.yr) {
                 let pts: Vec<(f64, f64)> = part.into_iter().map(|p| at.map(p)).collect();
                 let colour = s.style.colour.rgb();
+                // Runs of points on one straight line (a force linear in
+                // speed, sampled every km/h) are stroked as one segment.
+                let thin = stroke::simplify(&pts, stroke::SIMPLIFY_PX);
                 match s.style.line {
-                    Line::Solid => raster.stroke(&pts, w, None, colour),
-                    Line::Dashed => raster.stroke(&pts, w, Some((4.0 * w + 4.0, 3.0 * w)), colour),
-                    Line::Dotted => raster.dots(&pts, 3.0 * w, 0.75 * w, colour),
+                    Line::Solid => raster.stroke(&thin, w, None, colour),
+                    Line::Dashed => raster.stroke(&thin, w, Some((4.0 * w + 4.0, 3.0 * w)), colour),
+                    Line::Dotted => raster.dots(&thin, 3.0 * w, 0.75 * w, colour),
                     Line::None => {}
                 }
                 drawn.push(

@@ -217,6 +217,52 @@ impl<'a> Raster<'a> {
     }
 }
 
+/// How far (pixels) a point may lie off the segment that replaces it in
+/// [`simplify`]: the coverage of a pixel moves by at most this much, a
+/// quarter of one level of 255.
+pub(super) const SIMPLIFY_PX: f64 = 1e-3;
+
+/// Longest run of points one segment replaces (bounds the checks, which
+/// look at every point of the run).
+const SIMPLIFY_RUN: usize = 64;
+
+/// `pts` without the points that lie within `eps` of a straight segment
+/// joining their neighbours in order (every point of a merged run between
+/// its ends, and within `eps` of the line): the stroke covers the same
+/// pixels to within `eps` of a pixel, with far fewer segments where a
+/// curve is straight.
+pub(super) fn simplify(pts: &[(f64, f64)], eps: f64) -> Vec<(f64, f64)> {
+    if pts.len() < 3 {
+        return pts.to_vec();
+    }
+    // All of pts[i + 1..j] within eps of pts[i]–pts[j] and between its ends.
+    let straight = |i: usize, j: usize| {
+        let (a, b) = (pts[i], pts[j]);
+        let (dx, dy) = (b.0 - a.0, b.1 - a.1);
+        let ll = dx * dx + dy * dy;
+        if !(ll > 0.0) {
+            return false;
+        }
+        let len = ll.sqrt();
+        pts[i + 1..j].iter().all(|p| {
+            let (px, py) = (p.0 - a.0, p.1 - a.1);
+            let along = px * dx + py * dy;
+            (px * dy - py * dx).abs() <= eps * len && along >= 0.0 && along <= ll
+        })
+    };
+    let mut out = vec![pts[0]];
+    let mut i = 0;
+    while i + 1 < pts.len() {
+        let mut j = i + 1;
+        while j + 1 < pts.len() && j + 1 - i <= SIMPLIFY_RUN && straight(i, j + 1) {
+            j += 1;
+        }
+        out.push(pts[j]);
+        i = j;
+    }
+    out
+}
+
 /// The x interval of row `y` within distance √`reach2` of the segment
 /// from `a` along `(dx, dy)`; `None` if the row passes beyond. The capsule
 /// is convex, so the interval is the union of what the row cuts from the
@@ -443,6 +489,43 @@ mod tests {
                     "({x}, {y}): {got} vs {want}"
                 );
             }
+        }
+    }
+
+    #[test]
+    fn simplify_merges_straight_runs_only() {
+        // 101 points on one line: its two ends remain.
+        let line: Vec<(f64, f64)> = (0..=100)
+            .map(|i| (i as f64, 3.0 + 0.5 * i as f64))
+            .collect();
+        let s = simplify(&line, 1e-3);
+        assert_eq!(s.len(), 3, "{s:?}"); // runs of at most 64 segments
+        assert_eq!((s[0], s[2]), (line[0], line[100]));
+        // A corner stays.
+        let corner = [(0.0, 0.0), (5.0, 0.0), (10.0, 0.0), (10.0, 5.0)];
+        assert_eq!(
+            simplify(&corner, 1e-3),
+            [(0.0, 0.0), (10.0, 0.0), (10.0, 5.0)]
+        );
+        // Going back along the line is not straight: the turn stays.
+        let back = [(0.0, 0.0), (10.0, 0.0), (4.0, 0.0)];
+        assert_eq!(simplify(&back, 1e-3), back);
+        // A parabola sampled every pixel: every original point is within
+        // eps of the simplified polyline, and most points are kept.
+        let curve: Vec<(f64, f64)> = (0..200)
+            .map(|i| {
+                let x = i as f64;
+                (x, 0.002 * x * x)
+            })
+            .collect();
+        let s = simplify(&curve, 1e-3);
+        assert!(s.len() > 100, "{}", s.len());
+        for &p in &curve {
+            let d = s
+                .windows(2)
+                .map(|w| dist(p, w[0], w[1]))
+                .fold(f64::INFINITY, f64::min);
+            assert!(d <= 1e-3 + 1e-12, "{p:?} is {d} off");
         }
     }
 
