@@ -240,7 +240,7 @@ pub(super) fn simplify(pts: &[(f64, f64)], eps: f64) -> Vec<(f64, f64)> {
         let (a, b) = (pts[i], pts[j]);
         let (dx, dy) = (b.0 - a.0, b.1 - a.1);
         let ll = dx * dx + dy * dy;
-        if !(ll > 0.0) {
+        if ll <= 0.0 || !ll.is_finite() {
             return false;
         }
         let len = ll.sqrt();
