@@ -1,14 +1,17 @@
 //! Text drawn from a glyph cache. plotters' ab_glyph backend outlines and
 //! rasterises every glyph of every label it draws (each tick label, the
 //! legend, the notes); a figure uses a few dozen distinct glyphs several
-//! hundred times. [`Cached`] wraps a drawing backend and draws the text of
-//! the embedded faces itself, rasterising each (face, size, character) once
-//! and placing it exactly as plotters does, so the pixels are the same.
+//! hundred times, and blends every pixel of them through the backend's
+//! generic pixel call. [`Cached`] is plotters' bitmap backend with the text
+//! of the embedded faces drawn by itself: each (face, size, character)
+//! rasterised once, placed and blended exactly as plotters does, so the
+//! pixels are the same.
 
 use std::cell::RefCell;
 use std::collections::HashMap;
 
 use ab_glyph::{Font, FontRef, ScaleFont};
+use plotters::prelude::BitMapBackend;
 use plotters_backend::text_anchor::{HPos, VPos};
 use plotters_backend::{
     BackendColor, BackendCoord, BackendStyle, BackendTextStyle, DrawingBackend, DrawingErrorKind,
@@ -56,40 +59,74 @@ fn rasterise(face: &FontRef<'static>, size: f64, c: char) -> Option<Glyph> {
     Some(Glyph { y_shift, pixels })
 }
 
-/// A drawing backend whose text in the embedded faces comes from a
-/// [`GlyphCache`]; everything else goes to the wrapped backend unchanged.
-pub(super) struct Cached<'c, B> {
-    inner: B,
+/// plotters' bitmap backend on a borrowed RGB buffer, with the text of the
+/// embedded faces drawn from a [`GlyphCache`] straight into the buffer;
+/// every other primitive goes to a [`BitMapBackend`] on the same buffer.
+pub(super) struct Cached<'a, 'c> {
+    buf: &'a mut [u8],
+    size: (u32, u32),
     cache: &'c RefCell<GlyphCache>,
 }
 
-impl<'c, B> Cached<'c, B> {
-    pub(super) fn new(inner: B, cache: &'c RefCell<GlyphCache>) -> Cached<'c, B> {
-        Cached { inner, cache }
+type Error = <BitMapBackend<'static> as DrawingBackend>::ErrorType;
+
+impl<'a, 'c> Cached<'a, 'c> {
+    pub(super) fn new(
+        buf: &'a mut [u8],
+        size: (u32, u32),
+        cache: &'c RefCell<GlyphCache>,
+    ) -> Cached<'a, 'c> {
+        Cached { buf, size, cache }
+    }
+
+    /// plotters' backend for one primitive (it only borrows the buffer).
+    fn bitmap(&mut self) -> BitMapBackend<'_> {
+        BitMapBackend::with_buffer(self.buf, self.size)
     }
 }
 
-impl<B: DrawingBackend> DrawingBackend for Cached<'_, B> {
-    type ErrorType = B::ErrorType;
+/// Pixel (x, y) of `buf` blended towards `rgb` by `alpha`, exactly as
+/// plotters' bitmap backend blends a pixel (`RGBPixel::draw_pixel`): opaque
+/// from 255/256, else by `⌊256 alpha⌋ / 256` in integers.
+fn blend_pixel(buf: &mut [u8], w: u32, (x, y): (i32, i32), rgb: (u8, u8, u8), alpha: f64) {
+    let i = 3 * (y as usize * w as usize + x as usize);
+    let px = &mut buf[i..i + 3];
+    if alpha >= 1.0 - 1.0 / 256.0 {
+        px.copy_from_slice(&[rgb.0, rgb.1, rgb.2]);
+    } else if alpha > 0.0 {
+        // floor, as alpha is positive.
+        let a = (alpha * 256.0) as u64;
+        for (p, v) in px.iter_mut().zip([rgb.0, rgb.1, rgb.2]) {
+            if v > *p {
+                *p += (u64::from(v - *p) * a / 256) as u8;
+            } else {
+                *p -= (u64::from(*p - v) * a / 256) as u8;
+            }
+        }
+    }
+}
+
+impl DrawingBackend for Cached<'_, '_> {
+    type ErrorType = Error;
 
     fn get_size(&self) -> (u32, u32) {
-        self.inner.get_size()
+        self.size
     }
 
-    fn ensure_prepared(&mut self) -> Result<(), DrawingErrorKind<B::ErrorType>> {
-        self.inner.ensure_prepared()
+    fn ensure_prepared(&mut self) -> Result<(), DrawingErrorKind<Error>> {
+        Ok(())
     }
 
-    fn present(&mut self) -> Result<(), DrawingErrorKind<B::ErrorType>> {
-        self.inner.present()
+    fn present(&mut self) -> Result<(), DrawingErrorKind<Error>> {
+        Ok(())
     }
 
     fn draw_pixel(
         &mut self,
         point: BackendCoord,
         color: BackendColor,
-    ) -> Result<(), DrawingErrorKind<B::ErrorType>> {
-        self.inner.draw_pixel(point, color)
+    ) -> Result<(), DrawingErrorKind<Error>> {
+        self.bitmap().draw_pixel(point, color)
     }
 
     fn draw_line<S: BackendStyle>(
@@ -97,8 +134,8 @@ impl<B: DrawingBackend> DrawingBackend for Cached<'_, B> {
         from: BackendCoord,
         to: BackendCoord,
         style: &S,
-    ) -> Result<(), DrawingErrorKind<B::ErrorType>> {
-        self.inner.draw_line(from, to, style)
+    ) -> Result<(), DrawingErrorKind<Error>> {
+        self.bitmap().draw_line(from, to, style)
     }
 
     fn draw_rect<S: BackendStyle>(
@@ -107,16 +144,17 @@ impl<B: DrawingBackend> DrawingBackend for Cached<'_, B> {
         bottom_right: BackendCoord,
         style: &S,
         fill: bool,
-    ) -> Result<(), DrawingErrorKind<B::ErrorType>> {
-        self.inner.draw_rect(upper_left, bottom_right, style, fill)
+    ) -> Result<(), DrawingErrorKind<Error>> {
+        self.bitmap()
+            .draw_rect(upper_left, bottom_right, style, fill)
     }
 
     fn draw_path<S: BackendStyle, I: IntoIterator<Item = BackendCoord>>(
         &mut self,
         path: I,
         style: &S,
-    ) -> Result<(), DrawingErrorKind<B::ErrorType>> {
-        self.inner.draw_path(path, style)
+    ) -> Result<(), DrawingErrorKind<Error>> {
+        self.bitmap().draw_path(path, style)
     }
 
     fn draw_circle<S: BackendStyle>(
@@ -125,16 +163,16 @@ impl<B: DrawingBackend> DrawingBackend for Cached<'_, B> {
         radius: u32,
         style: &S,
         fill: bool,
-    ) -> Result<(), DrawingErrorKind<B::ErrorType>> {
-        self.inner.draw_circle(center, radius, style, fill)
+    ) -> Result<(), DrawingErrorKind<Error>> {
+        self.bitmap().draw_circle(center, radius, style, fill)
     }
 
     fn fill_polygon<S: BackendStyle, I: IntoIterator<Item = BackendCoord>>(
         &mut self,
         vert: I,
         style: &S,
-    ) -> Result<(), DrawingErrorKind<B::ErrorType>> {
-        self.inner.fill_polygon(vert, style)
+    ) -> Result<(), DrawingErrorKind<Error>> {
+        self.bitmap().fill_polygon(vert, style)
     }
 
     fn blit_bitmap(
@@ -142,16 +180,19 @@ impl<B: DrawingBackend> DrawingBackend for Cached<'_, B> {
         pos: BackendCoord,
         size: (u32, u32),
         src: &[u8],
-    ) -> Result<(), DrawingErrorKind<B::ErrorType>> {
-        self.inner.blit_bitmap(pos, size, src)
+    ) -> Result<(), DrawingErrorKind<Error>> {
+        self.bitmap().blit_bitmap(pos, size, src)
     }
 
     fn estimate_text_size<T: BackendTextStyle>(
         &self,
         text: &str,
         style: &T,
-    ) -> Result<(u32, u32), DrawingErrorKind<B::ErrorType>> {
-        self.inner.estimate_text_size(text, style)
+    ) -> Result<(u32, u32), DrawingErrorKind<Error>> {
+        let ((x0, y0), (x1, y1)) = style
+            .layout_box(text)
+            .map_err(|e| DrawingErrorKind::FontError(Box::new(e)))?;
+        Ok(((x1 - x0) as u32, (y1 - y0) as u32))
     }
 
     /// plotters' own text drawing (the default of `DrawingBackend` with
@@ -161,15 +202,15 @@ impl<B: DrawingBackend> DrawingBackend for Cached<'_, B> {
         text: &str,
         style: &T,
         pos: BackendCoord,
-    ) -> Result<(), DrawingErrorKind<B::ErrorType>> {
+    ) -> Result<(), DrawingErrorKind<Error>> {
         let bold = match style.style() {
             FontStyle::Normal => false,
             FontStyle::Bold => true,
-            _ => return self.inner.draw_text(text, style, pos),
+            _ => return self.bitmap().draw_text(text, style, pos),
         };
         let face = if bold { dejavu_bold() } else { dejavu_font() };
         let (Some(face), true) = (face, style.family().as_str() == FONT_FAMILY) else {
-            return self.inner.draw_text(text, style, pos);
+            return self.bitmap().draw_text(text, style, pos);
         };
         let color = style.color();
         if color.alpha == 0.0 {
@@ -190,7 +231,7 @@ impl<B: DrawingBackend> DrawingBackend for Cached<'_, B> {
             VPos::Bottom => -height,
         };
         let trans = style.transform();
-        let (w, h) = self.inner.get_size();
+        let (w, h) = self.size;
         let size = style.size();
         let scaled = face.as_scaled(size as f32);
         let mut cache = self.cache.borrow_mut();
@@ -208,7 +249,7 @@ impl<B: DrawingBackend> DrawingBackend for Cached<'_, B> {
                     let (x, y) = trans.transform(gx + xs + dx - min_x, gy + g.y_shift + dy - min_y);
                     let (x, y) = (pos.0 + x, pos.1 + y);
                     if x >= 0 && x < w as i32 && y >= 0 && y < h as i32 {
-                        self.inner.draw_pixel((x, y), color.mix(a as f64))?;
+                        blend_pixel(self.buf, w, (x, y), color.rgb, color.alpha * a as f64);
                     }
                 }
             }
@@ -271,10 +312,7 @@ mod tests {
         labels(BitMapBackend::with_buffer(&mut plain, (w, h)));
         let cache = RefCell::new(GlyphCache::default());
         let mut cached = vec![0u8; (w * h * 3) as usize];
-        labels(Cached::new(
-            BitMapBackend::with_buffer(&mut cached, (w, h)),
-            &cache,
-        ));
+        labels(Cached::new(&mut cached, (w, h), &cache));
         assert!(
             plain.iter().filter(|&&v| v < 128).count() > 2000,
             "no text drawn"

@@ -44,7 +44,7 @@ const BACKGROUND: RGBColor = RGBColor(255, 255, 255);
 const GRID: RGBColor = RGBColor(225, 225, 225);
 const TEXT: RGBColor = RGBColor(0, 0, 0);
 
-type Area<'a, 'c> = DrawingArea<Cached<'c, BitMapBackend<'a>>, Shift>;
+type Area<'a, 'c> = DrawingArea<Cached<'a, 'c>, Shift>;
 
 /// The plotters colour of a series colour.
 fn plotters_rgb(c: Colour) -> RGBColor {
@@ -92,8 +92,7 @@ pub(super) fn render(fig: &Figure) -> Result<Vec<u8>, PlotError> {
     let glyphs = RefCell::new(GlyphCache::default());
     let mut placed = Vec::with_capacity(n);
     {
-        let root =
-            Cached::new(BitMapBackend::with_buffer(&mut buf, (w, h)), &glyphs).into_drawing_area();
+        let root = Cached::new(&mut buf, (w, h), &glyphs).into_drawing_area();
         let areas = match fig.layout {
             Layout::Stacked => root.split_evenly((n, 1)),
             Layout::SideBySide => root.split_evenly((1, n)),
@@ -126,8 +125,7 @@ pub(super) fn render(fig: &Figure) -> Result<Vec<u8>, PlotError> {
     drop(raster);
 
     {
-        let root =
-            Cached::new(BitMapBackend::with_buffer(&mut buf, (w, h)), &glyphs).into_drawing_area();
+        let root = Cached::new(&mut buf, (w, h), &glyphs).into_drawing_area();
         for ((chart, at), lines) in fig.panels.iter().zip(&placed).zip(&drawn) {
             draw_overlays(&root, chart, at, lines)?;
         }
