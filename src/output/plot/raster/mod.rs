@@ -1,8 +1,9 @@
 //! The rasteriser: a [`Figure`] drawn into an 8-bit RGB buffer. This is
 //! the only part of the plot module that knows plotters (its bitmap
 //! backend draws frames, grids, tick labels, markers, notes and legends),
-//! ab_glyph and the embedded DejaVu Sans font (module `text`); the curves
-//! are stroked by our own anti-aliasing stroker (module `stroke`).
+//! ab_glyph and the embedded DejaVu Sans font (module `text`; labels are
+//! drawn from a glyph cache, module `glyphs`); the curves are stroked by
+//! our own anti-aliasing stroker (module `stroke`).
 //!
 //! Rendering is off-screen, into a memory buffer; text uses DejaVu Sans
 //! embedded in the binary (no system fonts), registered on the first render
