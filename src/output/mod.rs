@@ -1,5 +1,5 @@
 //! Writers of results: CSV and JSON tables ([`report`]), display units
-//! ([`units`]), atomic file output ([`write`]) and PNG diagrams ([`plot`]).
+//! ([`units`]), atomic file output ([`mod@write`]) and PNG diagrams ([`plot`]).
 
 pub mod plot;
 pub mod report;
