@@ -1,4 +1,4 @@
-//! The bundled example vehicles, embedded in the binary (SPEC §1) so an
+//! The bundled example vehicles, embedded in the binary so an
 //! installed vperf is useful without the source tree. Nothing is parsed
 //! until a command asks for one.
 

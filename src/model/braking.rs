@@ -361,7 +361,7 @@ impl<'a> FullBraking<'a> {
     /// The build-up phase: `dv/dt = −(t / t_b) a(v)`, `ds/dt = v`, with
     /// `a(v) = D(v) / (γ_b m)` the full-braking deceleration, i.e. the whole
     /// deceleration (brakes and resistances together) ramps from 0 to full
-    /// over `t_b`, as in the seed lecture's three-phase stop. With constant
+    /// over `t_b`, as in Stojić's three-phase stop (docs/model.md §9). With constant
     /// `a` this is `s = v0 t_b − a t_b² / 6` and a speed drop of `a t_b / 2`.
     /// The equation separates, `∫_v^v0 dv / a(v) = t² / (2 t_b)`: the speed
     /// at time `t` is the speed full braking reaches after `t² / (2 t_b)`,

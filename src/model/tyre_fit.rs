@@ -12,17 +12,17 @@
 //!   `μ_s` the value at the largest slip;
 //! - `B` from the initial slope `K = BCD`: `B = K/(C D)`, `K` the
 //!   least-squares slope through the origin of the points below a quarter of
-//!   the peak slip, as the seed does;
+//!   the peak slip, as the course assignment of docs/model.md §12 does;
 //! - `E` from the position of the peak `κ_p`, where `C atan x = π/2`:
 //!   `E = (Bκ_p − tan(π/(2C))) / (Bκ_p − atan(Bκ_p))`.
 //!
-//! `E` is otherwise free (the seed's best fit has E = −4). Because the
+//! `E` is otherwise free (the assignment's best fit has E = −4, docs/validation.md §4). Because the
 //! squared error is not convex in the coefficients (dry asphalt's own curve
 //! has a second minimum at C = 1.33, E = 0.18 with an RMS error of 0.003),
 //! the fit is also started from a small grid of C and E and keeps the best
 //! result.
 //! [`fit_magic_formula_with_slope`] holds the initial slope at a given value
-//! and fits C, D and E only (B = K/(C D)), the seed's procedure exactly.
+//! and fits C, D and E only (B = K/(C D)), the assignment's procedure exactly.
 
 use super::numeric::solve_linear;
 use super::surface::MagicFormula;
@@ -497,7 +497,7 @@ mod tests {
         let fit = fit_magic_formula(&data).unwrap();
         assert!((fit.mf.e + 4.0).abs() < 1e-5, "{:?}", fit.mf);
         assert!((fit.mf.b - b).abs() < 1e-5, "{:?}", fit.mf);
-        // With the slope held at the true BCD the seed's way gives the same.
+        // With the slope held at the true BCD the assignment's way gives the same.
         let held = fit_magic_formula_with_slope(&data, b * 1.5 * 0.95).unwrap();
         assert!((held.mf.c - 1.5).abs() < 1e-6, "{:?}", held.mf);
         assert!((held.mf.d - 0.95).abs() < 1e-6, "{:?}", held.mf);

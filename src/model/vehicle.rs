@@ -76,7 +76,7 @@ pub struct Tyres {
 pub enum RollingResistance {
     /// `f` independent of speed.
     Constant(f64),
-    /// `f = f0 (1 + v / v_ref)` (Wong; `v_ref` = 160 km/h in the seed notes).
+    /// `f = f0 (1 + v / v_ref)` (Wong, ch. 1; docs/model.md §2).
     Linear {
         /// `f` at rest.
         f0: f64,

@@ -1,4 +1,4 @@
-//! The graphical 1/a method of the course notes: `t = ∫ dv / a(v)`, the
+//! The graphical 1/a method (Wong, ch. 3; docs/model.md §11): `t = ∫ dv / a(v)`, the
 //! area under the curve of `1/a` against speed for the best gear at each
 //! speed, and `s = ∫ v dv / a(v)`. With no shift time and the optimal
 //! strategy it gives the same times as the run in time.

@@ -1,6 +1,6 @@
 //! The full-throttle acceleration run (docs/model.md §11).
 //!
-//! One governing equation, as in the course notes:
+//! One governing equation (Mannering & Washburn, ch. 2; docs/model.md §11):
 //! `γ m a = min(F_e, F_max) − F_a − F_r − F_g`, with γ the mass factor of the
 //! engaged gear ([`Vehicle::mass_factor`]), `F_e` the engine force,
 //! `F_max` the adhesion limit with load transfer ([`Vehicle::adhesion_limit`])

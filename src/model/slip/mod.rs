@@ -14,7 +14,7 @@
 //! ```
 //!
 //! which is linear in `v̇`: `v̇ = (μ_f A_f + μ_r A_r − F_a − W sin θ) /
-//! (m (1 + (μ_f − μ_r) h / L))`, the seed's closed form. Each wheel balances
+//! (m (1 + (μ_f − μ_r) h / L))`, the course assignment's closed form (docs/model.md §12). Each wheel balances
 //! its moments about the hub, with the rolling resistance as the offset
 //! `e = f r` of the normal force:
 //!
