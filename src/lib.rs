@@ -1,26 +1,61 @@
 //! vperf: road-vehicle longitudinal performance.
 //!
+//! The public API is the calculation and what it reads:
+//!
 //! - [`model`]: the physics core, pure functions on SI values.
 //! - [`vehicle`] and [`units`]: the TOML vehicle file and unit strings.
-//! - [`cli`], [`cmd`]: the command line, one module per subcommand.
-//! - [`output`]: CSV, JSON and PNG writers.
-//! - [`diagram`]: each command's diagram as a plot figure.
 //! - [`examples`]: the bundled example vehicles.
-//! - [`csvdiff`]: comparing two CSV tables within their rounding (`vperf diff`).
 //! - [`error`]: the error of a run and its exit status.
+//! - [`main`]: the whole `vperf` command line, as the binary runs it.
+//!
+//! Inside the crate: `cli` and `cmd` (the command line, one module per
+//! subcommand), `output` (CSV, JSON and PNG writers), `diagram` (each
+//! command's diagram as a plot figure) and `csvdiff` (`vperf diff`).
 
 // First, so that its `usage!` macro is in scope in every module below.
 #[macro_use]
 pub mod error;
 
-pub mod cli;
-pub mod cmd;
-pub mod csvdiff;
-pub mod diagram;
+pub(crate) mod cli;
+pub(crate) mod cmd;
+pub(crate) mod csvdiff;
+pub(crate) mod diagram;
 pub mod examples;
 pub mod model;
-pub mod output;
+pub(crate) mod output;
 pub mod units;
 pub mod vehicle;
 
 pub use error::{Error, Result};
+
+/// The `vperf` command line: parse the arguments, run the subcommand,
+/// print an error as one line on stderr and return the exit status (0
+/// success, 2 invalid invocation or vehicle file, 1 anything else).
+pub fn main() -> std::process::ExitCode {
+    use cli::Command;
+    let cli = cli::parse();
+    let result = match &cli.command {
+        Command::Traction(a) => cmd::traction::run(a),
+        Command::Topspeed(a) => cmd::topspeed::run(a),
+        Command::Grade(a) => cmd::grade::run(a),
+        Command::Accel(a) => cmd::accel::run(a),
+        Command::Brake(a) => cmd::brake::run(a),
+        Command::Ssd(a) => cmd::ssd::run(a),
+        Command::Tyre(a) => cmd::tyre::run(a),
+        Command::Check(a) => cmd::check::run(a),
+        Command::Examples(a) => cmd::examples::run(a),
+        Command::Diff(a) => cmd::diff::run(a),
+        Command::Completions(a) => cmd::shell::completions(a),
+        Command::Man(a) => cmd::shell::man(a),
+    };
+    match result {
+        Ok(()) => std::process::ExitCode::SUCCESS,
+        Err(e) => {
+            // `vperf diff` has printed its own report of the differences.
+            if !e.is_reported() {
+                eprintln!("vperf: error: {e}");
+            }
+            std::process::ExitCode::from(e.exit_status())
+        }
+    }
+}

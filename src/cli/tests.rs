@@ -166,3 +166,9 @@ fn a_bare_ssd_deceleration_is_in_the_table_units() {
     // 3.41376 m/s² = 11.2 ft/s²
     assert!((s.decel.unwrap().display(UnitSystem::Us) - 11.2).abs() < 1e-12);
 }
+
+#[test]
+fn clap_definition_is_consistent() {
+    use clap::CommandFactory;
+    Cli::command().debug_assert();
+}

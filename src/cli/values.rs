@@ -229,6 +229,7 @@ pub struct List {
 
 impl List {
     /// Whether the list names no value (`--marks ""`).
+    #[cfg(test)]
     pub fn is_empty(&self) -> bool {
         self.items.is_empty()
     }

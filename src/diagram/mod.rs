@@ -1,5 +1,5 @@
 //! The diagram of each command (docs/diagrams.md), as a [`Figure`](crate::output::plot::Figure) for
-//! [`crate::output::plot::render_png`].
+//! [`crate::output::plot::render_png_bytes`].
 //!
 //! One module per command; each `figure` function is pure: it reads the
 //! command's typed result (SI, its fields by name: `r.summary.top_speed`,

@@ -214,12 +214,6 @@ fn help_has_an_example_for_every_command() {
 }
 
 #[test]
-fn clap_definition_is_consistent() {
-    use clap::CommandFactory;
-    vperf::cli::Cli::command().debug_assert();
-}
-
-#[test]
 fn vehicle_from_standard_input() {
     use std::io::Write;
     use std::process::{Command, Stdio};

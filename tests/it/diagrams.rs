@@ -4,7 +4,18 @@
 use crate::common::{scratch, vperf};
 use std::collections::HashSet;
 use std::path::Path;
-use vperf::output::plot::PALETTE;
+
+/// The first gears' colours of the diagrams (Tableau 10: blue, orange,
+/// green, red, purple, brown), written out so the pixels are checked
+/// against fixed colours.
+const PALETTE: [(u8, u8, u8); 6] = [
+    (31, 119, 180),
+    (255, 127, 14),
+    (44, 160, 44),
+    (214, 39, 40),
+    (148, 103, 189),
+    (140, 86, 75),
+];
 
 /// Width, height and RGB pixels of a PNG file.
 fn decode(path: &Path) -> (u32, u32, Vec<u8>) {

@@ -11,7 +11,6 @@ mod cli;
 mod diagrams;
 mod diff;
 mod golden;
-mod plot;
 mod slip;
 mod tyre;
 mod vehicle_file;

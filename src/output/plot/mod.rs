@@ -2,7 +2,7 @@
 //!
 //! A command describes its diagram in the figure model ([`Figure`],
 //! [`Chart`], [`Series`], [`Style`], …; module `model`) and hands it to
-//! [`render_png`]. Nothing here knows about vehicles or commands. The work
+//! [`render_png_bytes`]. Nothing here knows about vehicles or commands. The work
 //! is split by concern:
 //!
 //! - `model`: the figure model, the only part callers build;
@@ -12,23 +12,20 @@
 //!   plotters, ab_glyph and the embedded DejaVu Sans font);
 //! - `png`: encoding the pixels, without timestamps, so the same figure
 //!   always gives the same bytes;
-//! - [`render_png`]: the file, written atomically through the writer the
-//!   tables use ([`crate::output::write`]).
+//! - [`render_png_bytes`]: the file's bytes, which the command writes
+//!   through the one writer the tables use ([`crate::output::write`]).
 
 use std::fmt;
-use std::io;
-use std::path::{Path, PathBuf};
 
 mod geometry;
 mod model;
 mod png;
 mod raster;
 mod scale;
+#[cfg(test)]
+mod tests;
 
-pub use model::{
-    Chart, Colour, Figure, Layout, Legend, Line, Marker, Note, Series, Style, DEFAULT_SIZE,
-    MAX_SIDE, NEUTRAL, PALETTE,
-};
+pub use model::{Chart, Colour, Figure, Line, Marker, Note, Series, Style, MAX_SIDE};
 
 /// Why a plot could not be produced.
 #[derive(Debug)]
@@ -41,8 +38,6 @@ pub enum PlotError {
     Draw(String),
     /// PNG encoding failed.
     Encode(String),
-    /// The file could not be written.
-    Io { path: PathBuf, source: io::Error },
 }
 
 impl fmt::Display for PlotError {
@@ -52,33 +47,11 @@ impl fmt::Display for PlotError {
             PlotError::Font => write!(f, "cannot load the embedded DejaVu Sans font"),
             PlotError::Draw(msg) => write!(f, "cannot draw plot: {msg}"),
             PlotError::Encode(msg) => write!(f, "cannot encode PNG: {msg}"),
-            PlotError::Io { path, source } => {
-                write!(f, "cannot write plot {}: {source}", path.display())
-            }
         }
     }
 }
 
-impl std::error::Error for PlotError {
-    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
-        match self {
-            PlotError::Io { source, .. } => Some(source),
-            _ => None,
-        }
-    }
-}
-
-/// Render `fig` and write it to `path` as PNG. The image is rendered and
-/// encoded in memory, then written through [`crate::output::write::atomic`]
-/// (a temporary sibling renamed into place, like every table), so a
-/// failure leaves no partial file.
-pub fn render_png(fig: &Figure, path: &Path) -> Result<(), PlotError> {
-    let bytes = render_png_bytes(fig)?;
-    crate::output::write::atomic(path, |w| w.write_all(&bytes)).map_err(|source| PlotError::Io {
-        path: path.to_path_buf(),
-        source,
-    })
-}
+impl std::error::Error for PlotError {}
 
 /// Render `fig` to the bytes of a PNG file.
 pub fn render_png_bytes(fig: &Figure) -> Result<Vec<u8>, PlotError> {
@@ -92,6 +65,7 @@ pub fn render_rgb(fig: &Figure) -> Result<Vec<u8>, PlotError> {
     raster::render(fig)
 }
 
+#[cfg(test)]
 /// Characters of `text` that the embedded font cannot draw. Labels are
 /// drawn with these replaced by `?`.
 pub fn missing_glyphs(text: &str) -> Vec<char> {

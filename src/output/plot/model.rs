@@ -2,7 +2,7 @@
 //!
 //! A command describes its diagram as a [`Figure`] (one or more [`Chart`]
 //! panels, each a list of [`Series`] with a [`Style`], and [`Note`]s) and
-//! hands it to [`super::render_png`]. Nothing here knows about vehicles,
+//! hands it to [`super::render_png_bytes`]. Nothing here knows about vehicles,
 //! commands, pixels or the drawing library.
 
 /// Gear colours, in gear order (gear 1 is `PALETTE[0]`); more gears than

@@ -30,6 +30,7 @@ use super::scale::{
 use super::PlotError;
 use glyphs::{Cached, GlyphCache};
 use stroke::Raster;
+#[cfg(test)]
 pub(super) use text::missing_glyphs;
 use text::{bold_font, drawable, ensure_font, fit_width, font, text_width};
 

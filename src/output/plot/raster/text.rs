@@ -12,6 +12,7 @@ pub(super) const FONT_FAMILY: &str = "sans-serif";
 
 /// Characters of `text` that the embedded font cannot draw. Labels are
 /// drawn with these replaced by `?`.
+#[cfg(test)]
 pub(crate) fn missing_glyphs(text: &str) -> Vec<char> {
     use ab_glyph::Font;
     let Some(font) = dejavu_font() else {

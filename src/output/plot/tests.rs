@@ -5,9 +5,17 @@
 use std::collections::HashSet;
 use std::path::PathBuf;
 
-use vperf::output::plot::{
-    missing_glyphs, render_png, render_png_bytes, render_rgb, Chart, Colour, Figure, Marker, Note,
-    PlotError, Series, Style, DEFAULT_SIZE, PALETTE,
+/// Render `fig` and write it to `path` through the table writer, as
+/// `--plot` does.
+fn render_png(fig: &Figure, path: &std::path::Path) -> std::io::Result<()> {
+    let bytes = render_png_bytes(fig).map_err(std::io::Error::other)?;
+    crate::output::write::atomic(path, |w| std::io::Write::write_all(w, &bytes))
+}
+
+use super::model::{DEFAULT_SIZE, PALETTE};
+use super::{
+    missing_glyphs, render_png_bytes, render_rgb, Chart, Colour, Figure, Marker, Note, PlotError,
+    Series, Style,
 };
 
 /// A tractive-force diagram shaped like the real one: per gear a force
@@ -160,17 +168,6 @@ fn render_png_follows_a_link_like_every_output() {
         render_png_bytes(&fig).expect("render")
     );
     let _ = std::fs::remove_dir_all(dir);
-}
-
-#[test]
-fn unwritable_path_is_an_error_naming_it_and_creates_nothing() {
-    let dir = std::env::temp_dir().join("vperf-plot-test-no-such-dir-7f3a");
-    let path = dir.join("out.png");
-    let err = render_png(&Figure::single(traction_chart(2)), &path).unwrap_err();
-    assert!(matches!(err, PlotError::Io { .. }), "{err:?}");
-    let msg = err.to_string();
-    assert!(msg.contains(&*path.to_string_lossy()), "{msg}");
-    assert!(!dir.exists() && !path.exists());
 }
 
 #[test]
