@@ -1,3 +1,4 @@
+#![deny(missing_docs)]
 //! vperf: road-vehicle longitudinal performance.
 //!
 //! The public API is the calculation and what it reads:

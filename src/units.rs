@@ -59,9 +59,13 @@ const RAD_S_TO_RPM: f64 = 60.0 / (2.0 * PI);
 /// The physical quantity a value is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Kind {
+    /// Mass: canonical kg.
     Mass,
+    /// Length: canonical m.
     Length,
+    /// Area: canonical m².
     Area,
+    /// Torque: canonical N·m.
     Torque,
     /// Vehicle (road) speed: canonical km/h, returned in m/s.
     VehicleSpeed,
@@ -69,13 +73,18 @@ pub enum Kind {
     EngineSpeed,
     /// Power: canonical kW, returned in W.
     Power,
+    /// Time: canonical s.
     Time,
+    /// Moment of inertia: canonical kg·m².
     MomentOfInertia,
+    /// Density: canonical kg/m³.
     Density,
+    /// Acceleration: canonical m/s².
     Acceleration,
 }
 
 impl Kind {
+    /// Every kind, in the order of the vehicle-file reference.
     pub const ALL: [Kind; 11] = [
         Kind::Mass,
         Kind::Length,
@@ -258,19 +267,33 @@ pub enum UnitError {
     /// The number is NaN or infinite.
     NotFinite,
     /// The unit is not one this quantity accepts, nor any other.
-    UnknownUnit { unit: String, expected: Kind },
+    UnknownUnit {
+        /// The unit as written.
+        unit: String,
+        /// The quantity the value had to be.
+        expected: Kind,
+    },
     /// The unit belongs to another quantity ("150 kg" given for a power).
     WrongDimension {
+        /// The unit as written.
         unit: String,
+        /// The quantity that unit measures.
         found: Kind,
+        /// The quantity the value had to be.
         expected: Kind,
     },
     /// A grade angle not strictly between -90° and 90°.
     AngleOutOfRange,
     /// A grade written with something other than `%`, `deg` or `°`.
-    UnknownGradeUnit { unit: String },
+    UnknownGradeUnit {
+        /// The unit as written.
+        unit: String,
+    },
     /// A unit after a number that takes none (a share, a ratio).
-    Unitless { unit: String },
+    Unitless {
+        /// The unit as written.
+        unit: String,
+    },
 }
 
 impl fmt::Display for UnitError {
@@ -498,12 +521,15 @@ pub fn parse_amount(text: &str, q: Quantity) -> Result<Amount, UnitError> {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, clap::ValueEnum, Default)]
 #[serde(rename_all = "lowercase")]
 pub enum UnitSystem {
+    /// SI: km/h, m, N, kW, N·m, m/s².
     #[default]
     Si,
+    /// US customary: mph, ft, lbf, hp, lbf·ft, ft/s².
     Us,
 }
 
 impl UnitSystem {
+    /// The name `--units` takes (`si`, `us`).
     pub fn name(&self) -> &'static str {
         match self {
             UnitSystem::Si => "si",

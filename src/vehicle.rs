@@ -54,19 +54,37 @@ impl fmt::Display for Location {
 pub enum VehicleError {
     /// The vehicle file, or a torque-curve file it names, cannot be read.
     Io {
+        /// What could not be read, as one sentence.
         message: String,
+        /// The I/O error.
         source: std::io::Error,
     },
     /// The file is not UTF-8 text.
-    NotUtf8 { at: Location },
+    NotUtf8 {
+        /// Where the first invalid byte is.
+        at: Location,
+    },
     /// The file (or the file with overrides written in) is not TOML.
-    NotToml { at: Location, message: String },
+    NotToml {
+        /// Where the TOML parser stopped.
+        at: Location,
+        /// The parser's message.
+        message: String,
+    },
     /// A `--set` argument that is not `KEY=VALUE`.
-    BadOverride { text: String, message: String },
+    BadOverride {
+        /// The argument as given.
+        text: String,
+        /// What is wrong with it.
+        message: String,
+    },
     /// A key or value the vehicle file does not allow.
     Invalid {
+        /// Where the key or value is.
         at: Location,
+        /// Its TOML path (`body.mass`).
         path: String,
+        /// What was expected, and what was found.
         message: String,
     },
 }
