@@ -88,22 +88,28 @@ impl Vehicle {
                 outcome: Some(run.outcome),
             })
         };
-        // The runs are independent: a thread per core, each taking every
-        // n-th share; the points are put back in the order of the shares,
-        // and the first error in that order is the sweep's.
+        // The runs are independent and of unequal length: a thread per
+        // core, each taking the next share not yet taken; the points are put
+        // back in the order of the shares, and the first error in that order
+        // is the sweep's.
         let threads = std::thread::available_parallelism()
             .map_or(1, |n| n.get())
             .clamp(1, shares.len().max(1));
+        let next = std::sync::atomic::AtomicUsize::new(0);
         let mut results: Vec<Option<Result<SplitPoint, AccelError>>> = vec![None; shares.len()];
         std::thread::scope(|scope| {
             let handles: Vec<_> = (0..threads)
-                .map(|k| {
-                    let point = &point;
+                .map(|_| {
+                    let (point, next) = (&point, &next);
                     scope.spawn(move || {
-                        (k..shares.len())
-                            .step_by(threads)
-                            .map(|i| (i, point(shares[i])))
-                            .collect::<Vec<_>>()
+                        let mut done = Vec::new();
+                        loop {
+                            let i = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                            let Some(&share) = shares.get(i) else {
+                                return done;
+                            };
+                            done.push((i, point(share)));
+                        }
                     })
                 })
                 .collect();
