@@ -216,12 +216,10 @@ pub fn parse(
         src.apply(ov, &doc)?;
         doc = src.document()?;
     }
-    let index = source::Index::build(&doc);
     let file: schema::File =
-        toml_edit::de::from_document(doc).map_err(|e| schema::error(&e, &src, &index))?;
+        toml_edit::de::from_document(doc).map_err(|e| schema::error(&e, &src))?;
     let ctx = resolve::Ctx {
         src: &src,
-        index: &index,
         base_dir,
     };
     resolve::vehicle(&ctx, &file)

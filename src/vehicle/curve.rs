@@ -6,13 +6,38 @@ use super::VehicleError;
 use crate::model::powertrain::TorqueCurve;
 use toml::Value;
 
-/// One point as read, with what names it in a message and the TOML path
-/// of the value whose line it is on.
-struct Point {
+/// One point as read, with where it came from; its name in a message and
+/// the TOML path whose line it is on are written only for a message (a
+/// 10,000-point curve would otherwise format 20,000 strings).
+struct Point<'a> {
     rpm: f64,
     torque: f64,
-    label: String,
-    located: String,
+    from: From<'a>,
+}
+
+#[derive(Clone, Copy)]
+enum From<'a> {
+    /// Element `i` (0-based) of the inline array.
+    Inline(usize),
+    /// A line of the CSV file.
+    Csv { file: &'a str, line: u64 },
+}
+
+impl Point<'_> {
+    /// "point 3", "torque.csv line 4".
+    fn label(&self) -> String {
+        match self.from {
+            From::Inline(i) => format!("point {}", i + 1),
+            From::Csv { file, line } => format!("{file} line {line}"),
+        }
+    }
+    /// The TOML path of the value whose line names the point.
+    fn located(&self, path: &str) -> String {
+        match self.from {
+            From::Inline(i) => format!("{path}[{i}]"),
+            From::Csv { .. } => path.to_string(),
+        }
+    }
 }
 
 /// Reads and checks the curve at `path`; torque values are multiplied by
@@ -48,28 +73,29 @@ pub(crate) fn torque_curve(
     for (i, p) in points.iter().enumerate() {
         if p.rpm < 0.0 {
             return Err(ctx.invalid_at(
-                &p.located,
+                &p.located(path),
                 path,
                 format!(
                     "{}: expected an engine speed of at least 0 rpm, found {}",
-                    p.label, p.rpm
+                    p.label(),
+                    p.rpm
                 ),
             ));
         }
         if p.torque < 0.0 {
             return Err(ctx.invalid_at(
-                &p.located,
+                &p.located(path),
                 path,
-                format!("{}: expected a torque of at least 0 (full-load torque is not negative), found {}", p.label, p.torque),
+                format!("{}: expected a torque of at least 0 (full-load torque is not negative), found {}", p.label(), p.torque),
             ));
         }
         if i > 0 && p.rpm <= points[i - 1].rpm {
             return Err(ctx.invalid_at(
-                &p.located,
+                &p.located(path),
                 path,
                 format!(
                     "{}: engine speeds must be strictly increasing, but {} rpm follows {} rpm",
-                    p.label,
+                    p.label(),
                     p.rpm,
                     points[i - 1].rpm
                 ),
@@ -93,21 +119,20 @@ fn number(v: &Value) -> Option<f64> {
     }
 }
 
-fn inline(ctx: &Ctx, a: &[Value], path: &str) -> Result<Vec<Point>, VehicleError> {
+fn inline<'a>(ctx: &Ctx, a: &[Value], path: &str) -> Result<Vec<Point<'a>>, VehicleError> {
     let mut points = Vec::with_capacity(a.len());
     for (i, p) in a.iter().enumerate() {
-        let label = format!("point {}", i + 1);
-        let ppath = format!("{path}[{i}]");
         let pair = match p {
             Value::Array(xy) if xy.len() == 2 => number(&xy[0]).zip(number(&xy[1])),
             _ => None,
         };
         let Some((rpm, torque)) = pair else {
             return Err(ctx.invalid_at(
-                &ppath,
+                &format!("{path}[{i}]"),
                 path,
                 format!(
-                    "{label}: expected a pair [rpm, torque] of finite numbers, found {}",
+                    "point {}: expected a pair [rpm, torque] of finite numbers, found {}",
+                    i + 1,
                     describe(p)
                 ),
             ));
@@ -115,14 +140,13 @@ fn inline(ctx: &Ctx, a: &[Value], path: &str) -> Result<Vec<Point>, VehicleError
         points.push(Point {
             rpm,
             torque,
-            label,
-            located: ppath,
+            from: From::Inline(i),
         });
     }
     Ok(points)
 }
 
-fn csv_file(ctx: &Ctx, file: &str, path: &str) -> Result<Vec<Point>, VehicleError> {
+fn csv_file<'a>(ctx: &Ctx, file: &'a str, path: &str) -> Result<Vec<Point<'a>>, VehicleError> {
     let Some(base) = ctx.base_dir else {
         return Err(ctx.invalid(
             path,
@@ -151,7 +175,6 @@ fn csv_file(ctx: &Ctx, file: &str, path: &str) -> Result<Vec<Point>, VehicleErro
         let record = record
             .map_err(|e| ctx.invalid(path, format!("{file}: not a readable CSV file ({e})")))?;
         let line = record.position().map_or(n as u64 + 1, |p| p.line());
-        let label = format!("{file} line {line}");
         let parse = |s: &str| s.parse::<f64>().ok().filter(|x| x.is_finite());
         let pair = if record.len() == 2 {
             parse(&record[0]).zip(parse(&record[1]))
@@ -162,8 +185,7 @@ fn csv_file(ctx: &Ctx, file: &str, path: &str) -> Result<Vec<Point>, VehicleErro
             Some((rpm, torque)) => points.push(Point {
                 rpm,
                 torque,
-                label,
-                located: path.to_string(),
+                from: From::Csv { file, line },
             }),
             // The first row may be a header ("rpm,torque").
             None if n == 0 && record.len() == 2 => {}
@@ -172,7 +194,7 @@ fn csv_file(ctx: &Ctx, file: &str, path: &str) -> Result<Vec<Point>, VehicleErro
                 return Err(ctx.invalid(
                     path,
                     format!(
-                        "{label}: expected two numbers \"rpm,torque\", found \"{}\"",
+                        "{file} line {line}: expected two numbers \"rpm,torque\", found \"{}\"",
                         row.join(",")
                     ),
                 ));

@@ -4,7 +4,7 @@
 
 use super::curve::torque_curve;
 use super::schema;
-use super::source::{Index, Source};
+use super::source::Source;
 use super::tyre_size::TyreSize;
 use super::{Location, VehicleError};
 use crate::model::powertrain::{Engine, Motor, MotorMap, PowerUnit, TorqueCurve};
@@ -18,7 +18,6 @@ use toml::Value;
 
 pub(crate) struct Ctx<'a> {
     pub src: &'a Source,
-    pub index: &'a Index,
     pub base_dir: Option<&'a Path>,
 }
 
@@ -102,7 +101,8 @@ fn expected_number(bound: Bound, example: &str) -> String {
 impl Ctx<'_> {
     /// Where the value at `path` is (or the nearest enclosing table).
     pub fn at(&self, path: &str) -> Location {
-        self.src.location(self.index.span(path).map(|s| s.start))
+        self.src
+            .location(self.src.index().span(path).map(|s| s.start))
     }
 
     pub fn invalid(&self, path: &str, message: impl Into<String>) -> VehicleError {

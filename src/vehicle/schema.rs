@@ -6,7 +6,7 @@
 //! its own rule and message. Every key is optional here; missing required
 //! keys are reported there, with the table's line.
 
-use super::source::{Index, Source};
+use super::source::Source;
 use super::VehicleError;
 use serde::Deserialize;
 use toml::Value;
@@ -124,9 +124,12 @@ pub(crate) struct Environment {
 
 /// A serde error (an unknown key, a value where a table belongs) as one
 /// sentence with the TOML path and line.
-pub(crate) fn error(e: &toml_edit::de::Error, src: &Source, index: &Index) -> VehicleError {
+pub(crate) fn error(e: &toml_edit::de::Error, src: &Source) -> VehicleError {
     let pos = e.span().map(|s| s.start);
-    let path = pos.and_then(|p| index.path_at(p)).unwrap_or("").to_string();
+    let path = pos
+        .and_then(|p| src.index().path_at(p))
+        .unwrap_or("")
+        .to_string();
     let raw = e.message().trim().trim_end_matches('.');
     let message = if let Some(rest) = raw.strip_prefix("unknown field ") {
         // "unknown field `masss`, expected one of `mass`, ..."

@@ -10,6 +10,7 @@
 //! and an error in written text names the `--set` key.
 
 use super::{Location, Override, VehicleError};
+use std::cell::OnceCell;
 use std::collections::HashMap;
 use std::ops::Range;
 use toml_edit::{ImDocument, Item, Table, Value};
@@ -21,6 +22,10 @@ pub(crate) struct Source {
     lines: Vec<Option<usize>>,
     /// Byte ranges of `text` written by an override, with its key.
     regions: Vec<(Range<usize>, String)>,
+    /// The spans of `text` by TOML path, built on the first error that
+    /// needs one: a file that reads without error never pays for it (a
+    /// path string per value of a 10,000-point torque curve).
+    index: OnceCell<Index>,
 }
 
 impl Source {
@@ -31,6 +36,7 @@ impl Source {
             origin: origin.to_string(),
             lines: (1..=n).map(Some).collect(),
             regions: Vec::new(),
+            index: OnceCell::new(),
         }
     }
 
@@ -62,6 +68,16 @@ impl Source {
             None => at.line = self.lines.get(self.line_index(pos)).copied().flatten(),
         }
         at
+    }
+
+    /// The spans of `text` by TOML path (`text` must be TOML: it is parsed
+    /// again, which only the error path does).
+    pub fn index(&self) -> &Index {
+        self.index
+            .get_or_init(|| match ImDocument::parse(self.text.as_str()) {
+                Ok(doc) => Index::build(&doc),
+                Err(_) => Index::default(),
+            })
     }
 
     /// Parses `text` as TOML, keeping the spans.
@@ -117,6 +133,7 @@ impl Source {
         ));
         self.regions = regions;
         self.text.replace_range(range, new);
+        self.index = OnceCell::new();
     }
 
     /// Writes one override into `text`; `doc` is `text` parsed.
@@ -251,13 +268,14 @@ fn value_kind(v: &Value) -> &'static str {
 
 /// The byte span of every key, value and table of a document by its TOML
 /// path (`body.mass`, array elements as `engine.torque_curve[2]`).
+#[derive(Default)]
 pub(crate) struct Index {
     by_path: HashMap<String, Range<usize>>,
     all: Vec<(Range<usize>, String)>,
 }
 
 impl Index {
-    pub fn build(doc: &ImDocument<String>) -> Index {
+    fn build<S: AsRef<str>>(doc: &ImDocument<S>) -> Index {
         let mut ix = Index {
             by_path: HashMap::new(),
             all: Vec::new(),
