@@ -4,6 +4,11 @@ use super::vehicle::Vehicle;
 use std::f64::consts::PI;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
+/// The depth of a torque-curve kink, relative to the peak torque, up to
+/// which a run does not stop its step at the point (see
+/// [`TorqueCurve::event_rpm`] and docs/model.md §11 "Integration").
+pub(crate) const DENSE_KINK: f64 = 1e-7;
+
 /// Full-load torque against speed, interpolated linearly between points.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TorqueCurve {
@@ -45,6 +50,34 @@ impl TorqueCurve {
     /// Linear interpolation; `None` outside `[first, last]` rpm.
     pub fn at(&self, rpm: f64) -> Option<f64> {
         super::numeric::linear_with_hint(&self.rpm, &self.torque, rpm, &self.hint.0)
+    }
+    /// The points at which a time-domain run must stop its step, rpm in
+    /// increasing order: both ends, and every interior point whose kink is
+    /// deeper than [`DENSE_KINK`] of the peak torque. The depth of the kink
+    /// at point `i` is how far the point lies off the chord of its two
+    /// neighbours, `|s_R − s_L| · Δn_L Δn_R / (Δn_L + Δn_R)` with `s_L`,
+    /// `s_R` the slopes and `Δn_L`, `Δn_R` the widths of the segments on
+    /// either side. The points of a dense curve that samples a smooth one
+    /// have kinks far below that depth, and the steps run across them
+    /// (docs/model.md §11 "Integration" derives the error bound); a curve of
+    /// a handful of points keeps every point.
+    pub(crate) fn event_rpm(&self) -> Vec<f64> {
+        let (n, t) = (&self.rpm, &self.torque);
+        let peak = t.iter().copied().fold(0.0, f64::max);
+        let last = n.len() - 1;
+        (0..=last)
+            .filter(|&i| {
+                if i == 0 || i == last {
+                    return true;
+                }
+                let (wl, wr) = (n[i] - n[i - 1], n[i + 1] - n[i]);
+                let (sl, sr) = ((t[i] - t[i - 1]) / wl, (t[i + 1] - t[i]) / wr);
+                let depth = (sr - sl).abs() * wl * wr / (wl + wr);
+                // A NaN depth (it cannot arise from a valid curve) keeps the point.
+                !(depth <= DENSE_KINK * peak)
+            })
+            .map(|i| n[i])
+            .collect()
     }
     /// Speed of the highest torque point, rpm (the first one on a plateau).
     pub fn peak_torque_rpm(&self) -> f64 {
@@ -231,6 +264,62 @@ impl Vehicle {
             (None, PowerUnit::Engine(e)) if e.inertia.is_some() => 1.0 + unit_term,
             (None, PowerUnit::Engine(_)) => 1.04 + 0.0025 * i * i,
             (None, PowerUnit::Motor(_)) => 1.04 + unit_term,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_run_stops_at_the_ends_and_at_every_kink_deeper_than_dense_kink() {
+        // Kink depths by hand, |s_R − s_L| Δn_L Δn_R / (Δn_L + Δn_R):
+        // at 2000 rpm |0 − 0.1| · 1000 · 1000 / 2000 = 50 N·m (kept); at
+        // 3000 rpm |1e-8 − 0| · 1000 · 1000 / 2000 = 5e-6 N·m, below
+        // 1e-7 · 200.00001 = 2e-5 N·m (no event); at 4000 rpm the points
+        // 3000-4000-5000 lie on one line (depth 0, no event).
+        let c = TorqueCurve::new(
+            vec![1000.0, 2000.0, 3000.0, 4000.0, 5000.0],
+            vec![100.0, 200.0, 200.0, 200.00001, 200.00002],
+        );
+        assert_eq!(c.event_rpm(), vec![1000.0, 2000.0, 5000.0]);
+        // Just above the threshold: 2.5e-5 N·m at 3000 rpm is an event.
+        let c = TorqueCurve::new(
+            vec![1000.0, 2000.0, 3000.0, 4000.0],
+            vec![100.0, 200.0, 200.0, 200.00005],
+        );
+        assert_eq!(c.event_rpm(), vec![1000.0, 2000.0, 3000.0, 4000.0]);
+        // Two points: both ends.
+        let c = TorqueCurve::new(vec![1000.0, 6000.0], vec![100.0, 120.0]);
+        assert_eq!(c.event_rpm(), vec![1000.0, 6000.0]);
+    }
+
+    #[test]
+    fn every_point_of_the_bundled_curves_is_an_event() {
+        // The shallowest kink of the bundled examples, relative to its peak,
+        // is the truck's at 1700 rpm: |−0.81 − (−0.97)| · 100 · 200 / 300 =
+        // 10.7 N·m, 6.1e-3 of 1750 N·m, far above DENSE_KINK.
+        for (rpm, torque) in [
+            (
+                vec![1000.0, 2000.0, 3500.0, 5000.0, 6000.0],
+                vec![110.0, 140.0, 160.0, 150.0, 132.0],
+            ),
+            (
+                vec![1000.0, 2000.0, 2500.0, 3200.0, 3600.0, 4200.0, 4800.0, 5500.0],
+                vec![215.0, 270.0, 290.0, 300.0, 296.0, 281.4, 236.0, 180.0],
+            ),
+            (
+                vec![1000.0, 1500.0, 2500.0, 4000.0, 5500.0, 6300.0],
+                vec![150.0, 205.0, 265.0, 265.0, 224.0, 180.0],
+            ),
+            (
+                vec![600.0, 900.0, 1050.0, 1500.0, 1600.0, 1700.0, 1900.0, 2100.0],
+                vec![900.0, 1400.0, 1750.0, 1750.0, 1641.0, 1544.0, 1382.0, 600.0],
+            ),
+        ] {
+            let c = TorqueCurve::new(rpm.clone(), torque);
+            assert_eq!(c.event_rpm(), rpm);
         }
     }
 }

@@ -484,7 +484,7 @@ impl Vehicle {
     fn breakpoints(&self, gear: usize) -> Vec<f64> {
         let mut rpm: Vec<f64> = match &self.power {
             PowerUnit::Engine(e) => {
-                let mut r = e.curve.rpm.clone();
+                let mut r = e.curve.event_rpm();
                 if gear == 0 {
                     r.push(e.launch_speed);
                 }
@@ -498,7 +498,7 @@ impl Vehicle {
                     vec![peak_power / peak_torque / rpm_to_rad_s(1.0)]
                 }
                 MotorMap::TorquePower { .. } => Vec::new(),
-                MotorMap::Curve(c) => c.rpm.clone(),
+                MotorMap::Curve(c) => c.event_rpm(),
             },
         };
         rpm.retain(|n| n.is_finite());

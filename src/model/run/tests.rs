@@ -149,3 +149,84 @@ fn both_models_take_max_accel_from_their_samples_by_one_rule() {
     );
     assert!((fine.max_accel - a.max_accel).abs() <= 1e-12 * a.max_accel);
 }
+
+/// The generic car with the smooth full-load curve
+/// `T(n) = 160 − 28 ((n − 3500)/2500)²` N·m sampled at `points` speeds
+/// evenly from 1000 to 6000 rpm.
+fn car_with_smooth_curve(points: usize) -> Vehicle {
+    use crate::model::powertrain::{PowerUnit, TorqueCurve};
+    let mut car = generic_car();
+    let rpm: Vec<f64> = (0..points)
+        .map(|i| 1000.0 + 5000.0 * i as f64 / (points - 1) as f64)
+        .collect();
+    let torque = rpm
+        .iter()
+        .map(|n| 160.0 - 28.0 * ((n - 3500.0) / 2500.0).powi(2))
+        .collect();
+    let PowerUnit::Engine(e) = &mut car.power else {
+        unreachable!("the generic car has an engine")
+    };
+    e.curve = TorqueCurve::new(rpm, torque);
+    car
+}
+
+#[test]
+fn a_dense_smooth_curve_steps_across_its_points_and_stays_accurate() {
+    // 10,001 points, 0.5 rpm apart: each kink is T'' Δn² / 2 =
+    // 8.96e-6 · 0.25 / 2 = 1.1e-6 N·m deep, 7e-9 of the peak, below
+    // DENSE_KINK (docs/model.md §11 "Integration"), so only the ends stop a
+    // step. 201 points, 25 rpm apart: 2.8e-3 N·m (1.8e-5), every point an
+    // event. The two curves differ by at most T'' Δn² / 8 = 7.0e-4 N·m,
+    // 4.4e-6 of the torque, so their times to 100 km/h may differ by about
+    // that times F/(F − R) (below 2) and no more.
+    let road = Road::level(1.0);
+    let o = AccelOptions {
+        to: Some(100.0 / 3.6),
+        ..AccelOptions::default()
+    };
+    let t100 = |car: &Vehicle, o: &AccelOptions| {
+        let run = qs(car, &road, o);
+        let t = run.time_to_speed(&[100.0 / 3.6])[0]
+            .time
+            .expect("reaches 100 km/h");
+        (t, run.samples.len())
+    };
+    let dense = car_with_smooth_curve(10_001);
+    let coarse = car_with_smooth_curve(201);
+    let crate::model::powertrain::PowerUnit::Engine(e) = &dense.power else {
+        unreachable!()
+    };
+    assert_eq!(e.curve.event_rpm(), vec![1000.0, 6000.0]);
+    let crate::model::powertrain::PowerUnit::Engine(e) = &coarse.power else {
+        unreachable!()
+    };
+    assert_eq!(e.curve.event_rpm().len(), 201);
+
+    let (t_dense, n_dense) = t100(&dense, &o);
+    let (t_coarse, n_coarse) = t100(&coarse, &o);
+    let (t_fine, _) = t100(
+        &dense,
+        &AccelOptions {
+            dt: o.dt / 10.0,
+            ..o
+        },
+    );
+    // About 10 s of steps of 0.05 s and a few shifts, not one sample per
+    // point crossed (about 6,000 of them in three gears).
+    assert!(n_dense < 400, "{n_dense} samples");
+    assert!(n_coarse > n_dense, "{n_coarse} against {n_dense}");
+    // The convergence rule of docs/model.md §11: a ten times finer step
+    // within 1e-6 of the time (it is 2e-11: the kinks' errors cancel).
+    assert!(
+        ((t_dense - t_fine) / t_fine).abs() < 1e-6,
+        "{t_dense} against {t_fine} at dt/10"
+    );
+    // 2.7e-6 apart: the two curves' own difference.
+    assert!(
+        ((t_dense - t_coarse) / t_coarse).abs() < 1e-5,
+        "{t_dense} against {t_coarse} with 201 points"
+    );
+    // Near the generic car's 13.5 s (its 5-point curve is below this one
+    // from 1000 to 2000 rpm and near it above).
+    assert!((11.0..14.0).contains(&t_dense), "{t_dense}");
+}
