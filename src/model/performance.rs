@@ -72,6 +72,35 @@ const SCAN: usize = 400;
 const THETA_MIN: f64 = -std::f64::consts::FRAC_PI_6;
 const THETA_MAX: f64 = 1.3963;
 
+/// The last inputs and outputs of a pure function of two numbers.
+#[derive(Debug, Clone, Copy, Default)]
+struct Memo2 {
+    last: Option<([u64; 2], (f64, f64))>,
+}
+
+impl Memo2 {
+    /// `op(x, y)`, from the memo when `x` and `y` are the last ones bit for bit.
+    fn get(&mut self, x: f64, y: f64, op: impl FnOnce(f64, f64) -> (f64, f64)) -> (f64, f64) {
+        let key = [x.to_bits(), y.to_bits()];
+        match self.last {
+            Some((k, out)) if k == key => out,
+            _ => {
+                let out = op(x, y);
+                self.last = Some((key, out));
+                out
+            }
+        }
+    }
+}
+
+/// The angles of [`Vehicle::grade_balance`] that do not depend on the force:
+/// the rolling term's and each adhesion line's.
+#[derive(Debug, Clone, Copy, Default)]
+struct AngleMemo {
+    rolling: Memo2,
+    lines: [Memo2; 3],
+}
+
 impl Vehicle {
     /// Surplus force `min(F_e, F_max) − (F_a + F_r + F_g)` at `v` in `gear`.
     pub fn surplus_force(&self, gear: usize, v: f64, road: &Road) -> Option<(f64, Limit)> {
@@ -143,19 +172,34 @@ impl Vehicle {
     /// `δ = atan2(W, p − W f)`. Both sides fall with θ, so the steepest grade
     /// is the smallest of the roots.
     fn grade_balance(&self, force: f64, v: f64, road: &Road) -> Option<Gradeability> {
+        self.grade_balance_with(force, v, road, &mut AngleMemo::default())
+    }
+
+    /// [`Vehicle::grade_balance`], the angles that depend only on the rolling
+    /// coefficient and the adhesion lines' slopes taken from `memo` when
+    /// those are the same numbers as last time (bit for bit, so the result
+    /// is the same to the last bit).
+    fn grade_balance_with(
+        &self,
+        force: f64,
+        v: f64,
+        road: &Road,
+        memo: &mut AngleMemo,
+    ) -> Option<Gradeability> {
         let w = self.weight();
         let f = self.rolling_coefficient(v);
         let (lines, fa) = self.adhesion_lines(v, road);
-        let engine = ((force - fa) / (w * (1.0 + f * f).sqrt()))
-            .clamp(-1.0, 1.0)
-            .asin()
-            - f.atan();
+        let (root, atan_f) = memo
+            .rolling
+            .get(f, w, |f, w| (w * (1.0 + f * f).sqrt(), f.atan()));
+        let engine = ((force - fa) / root).clamp(-1.0, 1.0).asin() - atan_f;
         let mut theta = engine;
         let mut limited_by = Limit::Engine;
-        for l in lines.iter().flatten() {
+        for (l, m) in lines.iter().zip(memo.lines.iter_mut()) {
+            let Some(l) = l else { continue };
             let (a, b) = (l.p - w * f, w);
-            let r = a.hypot(b);
-            let t = ((fa - l.q) / r).clamp(-1.0, 1.0).acos() - b.atan2(a);
+            let (r, delta) = m.get(a, b, |a, b| (a.hypot(b), b.atan2(a)));
+            let t = ((fa - l.q) / r).clamp(-1.0, 1.0).acos() - delta;
             if t < theta {
                 theta = t;
                 limited_by = Limit::Adhesion;
@@ -180,12 +224,16 @@ impl Vehicle {
     /// The best grade of `gear` over its speed range.
     pub fn max_gradeability_in_gear(&self, gear: usize, road: &Road) -> Option<GearMaxGrade> {
         let (lo, hi) = self.gear_speed_range(gear);
-        let g = |v: f64| {
-            self.gradeability(gear, v, road)
+        // Along a gear the rolling coefficient and the adhesion lines'
+        // slopes are mostly the same numbers: their angles are computed once.
+        let mut memo = AngleMemo::default();
+        let mut g = |v: f64| {
+            self.engine_force(gear, v)
+                .and_then(|fe| self.grade_balance_with(fe, v, road, &mut memo))
                 .map(|x| x.grade)
                 .unwrap_or(f64::NEG_INFINITY)
         };
-        let (speed, grade) = maximise(g, lo, hi, SCAN);
+        let (speed, grade) = maximise(&mut g, lo, hi, SCAN);
         let at = self.gradeability(gear, speed, road)?;
         Some(GearMaxGrade {
             gear,
@@ -201,5 +249,60 @@ impl Vehicle {
     pub fn start_gradeability(&self, road: &Road) -> Option<Gradeability> {
         let force = self.wheel_force_from_torque(0, self.power.launch_torque());
         self.grade_balance(force, 0.0, road)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::fixtures::{electric_car, generic_car};
+    use crate::model::vehicle::RollingResistance;
+
+    #[test]
+    fn memo2_answers_from_the_last_inputs_only_bit_for_bit() {
+        let mut m = Memo2::default();
+        let mut calls = 0;
+        let mut op = |x: f64, y: f64| {
+            calls += 1;
+            (x + y, x * y)
+        };
+        assert_eq!(m.get(2.0, 3.0, &mut op), (5.0, 6.0));
+        assert_eq!(m.get(2.0, 3.0, &mut op), (5.0, 6.0));
+        // 0.0 and -0.0 are equal numbers but not the same bits.
+        assert_eq!(m.get(-0.0, 3.0, &mut op), (3.0, -0.0));
+        assert_eq!(m.get(0.0, 3.0, &mut op), (3.0, 0.0));
+        assert_eq!(calls, 3);
+    }
+
+    #[test]
+    fn the_best_grade_of_a_gear_is_the_plain_search_over_gradeability_to_the_bit() {
+        // The reference: the same maximisation over `gradeability`, which
+        // computes every angle afresh. A speed-dependent rolling coefficient
+        // (every angle new at every speed) and a wet road (the adhesion
+        // lines bind) are included.
+        let mut speed_dependent = generic_car();
+        speed_dependent.tyres.rolling_resistance = RollingResistance::Linear {
+            f0: 0.01,
+            reference_speed: 161.3 / 3.6,
+        };
+        for (v, mu) in [
+            (generic_car(), 1.0),
+            (generic_car(), 0.3),
+            (electric_car(), 0.8),
+            (speed_dependent, 0.5),
+        ] {
+            let road = Road::level(mu);
+            for gear in 0..v.transmission.gears() {
+                let got = v.max_gradeability_in_gear(gear, &road).unwrap();
+                let (lo, hi) = v.gear_speed_range(gear);
+                let plain = |s: f64| {
+                    v.gradeability(gear, s, &road)
+                        .map_or(f64::NEG_INFINITY, |x| x.grade)
+                };
+                let (speed, grade) = maximise(plain, lo, hi, SCAN);
+                assert_eq!(got.grade.to_bits(), grade.to_bits(), "gear {gear}");
+                assert_eq!(got.speed.to_bits(), speed.to_bits(), "gear {gear}");
+            }
+        }
     }
 }
