@@ -74,7 +74,7 @@ impl TorqueCurve {
                 let (sl, sr) = ((t[i] - t[i - 1]) / wl, (t[i + 1] - t[i]) / wr);
                 let depth = (sr - sl).abs() * wl * wr / (wl + wr);
                 // A NaN depth (it cannot arise from a valid curve) keeps the point.
-                !(depth <= DENSE_KINK * peak)
+                depth > DENSE_KINK * peak || depth.is_nan()
             })
             .map(|i| n[i])
             .collect()
