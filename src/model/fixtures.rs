@@ -2,7 +2,7 @@
 //! bundled example files (`vperf examples`), so a test's hand calculation can
 //! be checked against the numbers printed there.
 
-use super::powertrain::{Engine, Motor, MotorMap, PowerUnit, TorqueCurve};
+use super::powertrain::{Engine, Motor, MotorMap, PowerUnit, Rpm, TorqueCurve};
 use super::vehicle::*;
 
 /// The bundled `generic-car`: the lecture's generic car (1400 kg, c_W 0.30,
@@ -30,9 +30,9 @@ pub fn generic_car() -> Vehicle {
                 vec![1000.0, 2000.0, 3500.0, 5000.0, 6000.0],
                 vec![110.0, 140.0, 160.0, 150.0, 132.0],
             ),
-            idle_speed: 1000.0,
-            max_speed: 6000.0,
-            launch_speed: 3500.0,
+            idle_speed: Rpm(1000.0),
+            max_speed: Rpm(6000.0),
+            launch_speed: Rpm(3500.0),
             inertia: None,
         }),
         transmission: Transmission {
@@ -63,7 +63,7 @@ pub fn electric_car() -> Vehicle {
             peak_torque: 300.0,
             peak_power: 150_000.0,
         },
-        max_speed: 15_000.0,
+        max_speed: Rpm(15_000.0),
         inertia: None,
     });
     v.transmission.gear_ratios = vec![9.0];

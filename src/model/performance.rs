@@ -121,7 +121,7 @@ impl Vehicle {
         let result = |speed: f64, limited_by| GearTopSpeed {
             gear,
             speed,
-            engine_rpm: self.rpm_at_speed(gear, speed),
+            engine_rpm: self.rpm_at_speed(gear, speed).0,
             limited_by,
         };
         if surplus(hi) >= 0.0 {
@@ -239,7 +239,7 @@ impl Vehicle {
             gear,
             grade,
             speed,
-            engine_rpm: self.rpm_at_speed(gear, speed),
+            engine_rpm: self.rpm_at_speed(gear, speed).0,
             limited_by: at.limited_by,
         })
     }

@@ -9,6 +9,31 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 /// [`TorqueCurve::event_rpm`] and docs/model.md §11 "Integration").
 pub(crate) const DENSE_KINK: f64 = 1e-7;
 
+/// Engine or motor speed, rpm. A newtype, so that an engine speed never
+/// stands where a road speed in m/s is meant: the two meet only in
+/// [`Vehicle::rpm_at_speed`] and [`Vehicle::speed_at_rpm`].
+#[derive(Debug, Clone, Copy, PartialEq, PartialOrd, Default)]
+pub struct Rpm(pub f64);
+
+impl Rpm {
+    /// The same speed in rad/s.
+    pub fn rad_s(self) -> f64 {
+        self.0 * 2.0 * PI / 60.0
+    }
+    /// The speed of `w` rad/s.
+    pub fn from_rad_s(w: f64) -> Rpm {
+        Rpm(w * 60.0 / (2.0 * PI))
+    }
+    /// The larger of two speeds (NaN-free, as `f64::max`).
+    pub fn max(self, other: Rpm) -> Rpm {
+        Rpm(self.0.max(other.0))
+    }
+    /// The smaller of two speeds (as `f64::min`).
+    pub fn min(self, other: Rpm) -> Rpm {
+        Rpm(self.0.min(other.0))
+    }
+}
+
 /// Full-load torque against speed, interpolated linearly between points.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TorqueCurve {
@@ -48,8 +73,8 @@ impl TorqueCurve {
         }
     }
     /// Linear interpolation; `None` outside `[first, last]` rpm.
-    pub fn at(&self, rpm: f64) -> Option<f64> {
-        super::numeric::linear_with_hint(&self.rpm, &self.torque, rpm, &self.hint.0)
+    pub fn at(&self, rpm: Rpm) -> Option<f64> {
+        super::numeric::linear_with_hint(&self.rpm, &self.torque, rpm.0, &self.hint.0)
     }
     /// The points at which a time-domain run must stop its step, rpm in
     /// increasing order: both ends, and every interior point whose kink is
@@ -80,14 +105,14 @@ impl TorqueCurve {
             .collect()
     }
     /// Speed of the highest torque point, rpm (the first one on a plateau).
-    pub fn peak_torque_rpm(&self) -> f64 {
+    pub fn peak_torque_rpm(&self) -> Rpm {
         let mut best = 0;
         for (i, &t) in self.torque.iter().enumerate() {
             if t > self.torque[best] {
                 best = i;
             }
         }
-        self.rpm[best]
+        Rpm(self.rpm[best])
     }
 }
 
@@ -97,11 +122,11 @@ pub struct Engine {
     /// Full-load torque curve.
     pub curve: TorqueCurve,
     /// Lowest usable speed, rpm.
-    pub idle_speed: f64,
+    pub idle_speed: Rpm,
     /// Rev limit, rpm.
-    pub max_speed: f64,
+    pub max_speed: Rpm,
     /// Clutch-slip launch speed, rpm.
-    pub launch_speed: f64,
+    pub launch_speed: Rpm,
     /// Rotating inertia of engine and flywheel, kg·m².
     pub inertia: Option<f64>,
 }
@@ -127,7 +152,7 @@ pub struct Motor {
     /// Its torque against speed.
     pub map: MotorMap,
     /// Top speed, rpm.
-    pub max_speed: f64,
+    pub max_speed: Rpm,
     /// Rotor inertia, kg·m².
     pub inertia: Option<f64>,
 }
@@ -141,21 +166,16 @@ pub enum PowerUnit {
     Motor(Motor),
 }
 
-/// rpm → rad/s
-pub fn rpm_to_rad_s(rpm: f64) -> f64 {
-    rpm * 2.0 * PI / 60.0
-}
-
 impl PowerUnit {
     /// Lowest speed at which full-load torque is available, rpm.
-    pub fn min_speed(&self) -> f64 {
+    pub fn min_speed(&self) -> Rpm {
         match self {
             PowerUnit::Engine(e) => e.idle_speed,
-            PowerUnit::Motor(_) => 0.0,
+            PowerUnit::Motor(_) => Rpm(0.0),
         }
     }
     /// Highest speed, rpm.
-    pub fn max_speed(&self) -> f64 {
+    pub fn max_speed(&self) -> Rpm {
         match self {
             PowerUnit::Engine(e) => e.max_speed,
             PowerUnit::Motor(m) => m.max_speed,
@@ -164,13 +184,13 @@ impl PowerUnit {
     /// Full-load torque at `rpm`, N·m; `None` outside `[min_speed, max_speed]`.
     /// A speed within a relative 1e-9 of a bound counts as on it, so the
     /// round trip rpm → speed → rpm at the rev limit stays inside the range.
-    pub fn torque(&self, rpm: f64) -> Option<f64> {
-        let (lo, hi) = (self.min_speed(), self.max_speed());
+    pub fn torque(&self, rpm: Rpm) -> Option<f64> {
+        let (lo, hi) = (self.min_speed().0, self.max_speed().0);
         let slack = 1e-9 * hi;
-        if !(rpm >= lo - slack && rpm <= hi + slack) {
+        if !(rpm.0 >= lo - slack && rpm.0 <= hi + slack) {
             return None;
         }
-        let rpm = rpm.clamp(lo, hi);
+        let rpm = Rpm(rpm.0.clamp(lo, hi));
         match self {
             PowerUnit::Engine(e) => e.curve.at(rpm),
             PowerUnit::Motor(m) => match &m.map {
@@ -178,7 +198,7 @@ impl PowerUnit {
                     peak_torque,
                     peak_power,
                 } => {
-                    let w = rpm_to_rad_s(rpm);
+                    let w = rpm.rad_s();
                     Some(if w * peak_torque <= *peak_power {
                         *peak_torque
                     } else {
@@ -187,7 +207,7 @@ impl PowerUnit {
                 }
                 // A motor curve that starts above 0 rpm holds its first
                 // torque down to standstill.
-                MotorMap::Curve(c) => c.at(rpm.max(c.rpm[0])),
+                MotorMap::Curve(c) => c.at(rpm.max(Rpm(c.rpm[0]))),
             },
         }
     }
@@ -203,7 +223,7 @@ impl PowerUnit {
     pub fn launch_torque(&self) -> f64 {
         match self {
             PowerUnit::Engine(e) => e.curve.at(e.launch_speed).unwrap_or(0.0),
-            PowerUnit::Motor(_) => self.torque(0.0).unwrap_or(0.0),
+            PowerUnit::Motor(_) => self.torque(Rpm(0.0)).unwrap_or(0.0),
         }
     }
     /// Whether it is an electric motor.
@@ -215,16 +235,18 @@ impl PowerUnit {
 impl Vehicle {
     /// Vehicle speed (m/s) at engine speed `rpm` in `gear` (0-based):
     /// `v = 2π r n (1 − slip) / (60 i_g i_f)`.
-    pub fn speed_at_rpm(&self, gear: usize, rpm: f64) -> f64 {
+    pub fn speed_at_rpm(&self, gear: usize, rpm: Rpm) -> f64 {
         let t = &self.transmission;
-        rpm_to_rad_s(rpm) * self.tyres.rolling_radius * (1.0 - t.driveline_slip)
-            / t.overall_ratio(gear)
+        rpm.rad_s() * self.tyres.rolling_radius * (1.0 - t.driveline_slip) / t.overall_ratio(gear)
     }
     /// Engine speed (rpm) at vehicle speed `v` (m/s) in `gear`.
-    pub fn rpm_at_speed(&self, gear: usize, v: f64) -> f64 {
+    pub fn rpm_at_speed(&self, gear: usize, v: f64) -> Rpm {
         let t = &self.transmission;
-        v * t.overall_ratio(gear) / (self.tyres.rolling_radius * (1.0 - t.driveline_slip)) * 60.0
-            / (2.0 * PI)
+        Rpm(
+            v * t.overall_ratio(gear) / (self.tyres.rolling_radius * (1.0 - t.driveline_slip))
+                * 60.0
+                / (2.0 * PI),
+        )
     }
     /// Speed range of a gear, m/s, from the lowest to the highest usable rpm.
     pub fn gear_speed_range(&self, gear: usize) -> (f64, f64) {

@@ -5,7 +5,7 @@
 
 use super::fixtures::{electric_car, generic_car};
 use super::performance::TopSpeedLimit;
-use super::powertrain::PowerUnit;
+use super::powertrain::{PowerUnit, Rpm};
 use super::vehicle::Drive;
 use super::{Limit, Road};
 
@@ -17,21 +17,21 @@ fn close(a: f64, b: f64, tol: f64) -> bool {
 fn torque_curve_interpolates_linearly_and_is_undefined_outside() {
     let v = generic_car();
     // Between (2000, 140) and (3500, 160): 140 + 20 · 750 / 1500 = 150 N·m.
-    assert!(close(v.power.torque(2750.0).unwrap(), 150.0, 1e-12));
-    assert_eq!(v.power.torque(999.0), None);
-    assert_eq!(v.power.torque(6000.1), None);
-    assert_eq!(v.power.torque(6000.0), Some(132.0));
+    assert!(close(v.power.torque(Rpm(2750.0)).unwrap(), 150.0, 1e-12));
+    assert_eq!(v.power.torque(Rpm(999.0)), None);
+    assert_eq!(v.power.torque(Rpm(6000.1)), None);
+    assert_eq!(v.power.torque(Rpm(6000.0)), Some(132.0));
 }
 
 #[test]
 fn motor_constant_torque_then_constant_power() {
     let v = electric_car();
     // Base speed P/T = 150 000 / 300 = 500 rad/s = 4774.65 rpm.
-    assert_eq!(v.power.torque(0.0), Some(300.0));
-    assert_eq!(v.power.torque(4700.0), Some(300.0));
+    assert_eq!(v.power.torque(Rpm(0.0)), Some(300.0));
+    assert_eq!(v.power.torque(Rpm(4700.0)), Some(300.0));
     // 10 000 rpm = 1047.198 rad/s: 150 000 / 1047.198 = 143.239 N·m.
     assert!(close(
-        v.power.torque(10_000.0).unwrap(),
+        v.power.torque(Rpm(10_000.0)).unwrap(),
         143.239_448_9,
         1e-9
     ));
@@ -42,9 +42,13 @@ fn motor_constant_torque_then_constant_power() {
 fn speed_and_force_in_first_gear_by_hand() {
     let v = generic_car();
     // 6000 rpm = 628.3185 rad/s; v = 628.3185 · 0.31725 / 12.705 = 15.68941 m/s = 56.4819 km/h.
-    assert!(close(v.speed_at_rpm(0, 6000.0) * 3.6, 56.481_904_28, 1e-9));
     assert!(close(
-        v.rpm_at_speed(0, v.speed_at_rpm(0, 4321.0)),
+        v.speed_at_rpm(0, Rpm(6000.0)) * 3.6,
+        56.481_904_28,
+        1e-9
+    ));
+    assert!(close(
+        v.rpm_at_speed(0, v.speed_at_rpm(0, Rpm(4321.0))).0,
         4321.0,
         1e-12
     ));
@@ -59,9 +63,9 @@ fn speed_and_force_in_first_gear_by_hand() {
 #[test]
 fn driveline_slip_lowers_the_speed_at_an_rpm() {
     let mut v = generic_car();
-    let v0 = v.speed_at_rpm(2, 3000.0);
+    let v0 = v.speed_at_rpm(2, Rpm(3000.0));
     v.transmission.driveline_slip = 0.03;
-    assert!(close(v.speed_at_rpm(2, 3000.0), 0.97 * v0, 1e-12));
+    assert!(close(v.speed_at_rpm(2, Rpm(3000.0)), 0.97 * v0, 1e-12));
 }
 
 #[test]
@@ -192,7 +196,7 @@ fn top_speed_without_drag_is_the_rev_limit_of_top_gear() {
     v.body.drag_coefficient = 1e-12;
     let top = v.top_speed(&Road::level(1.0)).unwrap();
     assert_eq!((top.gear, top.limited_by), (4, TopSpeedLimit::RevLimit));
-    assert!(close(top.speed, v.speed_at_rpm(4, 6000.0), 1e-12));
+    assert!(close(top.speed, v.speed_at_rpm(4, Rpm(6000.0)), 1e-12));
 }
 
 #[test]
@@ -384,4 +388,24 @@ fn a_high_cg_rear_driven_car_is_capped_where_the_front_wheels_lift() {
     // At that force the front axle load is zero, not negative.
     let a = (f - v.resistance(0.0, &road).total()) / v.body.mass;
     assert!(v.axle_loads(&road, 0.0, a).front.abs() < 1e-9);
+}
+
+#[test]
+fn engine_speed_newtype_converts_by_two_pi_over_sixty() {
+    // 3000 rpm = 3000 · 2π / 60 = 314.159 265 rad/s.
+    assert!(close(
+        Rpm(3000.0).rad_s(),
+        100.0 * std::f64::consts::PI,
+        1e-15
+    ));
+    assert!(close(
+        Rpm::from_rad_s(100.0 * std::f64::consts::PI).0,
+        3000.0,
+        1e-15
+    ));
+    // Where road speed and engine speed meet: 6000 rpm in first gear of
+    // the generic car is 56.48 km/h, and back.
+    let v = generic_car();
+    let s = v.speed_at_rpm(0, Rpm(6000.0));
+    assert!(close(v.rpm_at_speed(0, s).0, 6000.0, 1e-12));
 }

@@ -7,7 +7,7 @@ use super::schema;
 use super::source::Source;
 use super::tyre_size::TyreSize;
 use super::{Location, VehicleError};
-use crate::model::powertrain::{Engine, Motor, MotorMap, PowerUnit, TorqueCurve};
+use crate::model::powertrain::{Engine, Motor, MotorMap, PowerUnit, Rpm, TorqueCurve};
 use crate::model::surface::MagicFormula;
 use crate::model::vehicle::{
     Body, Brakes, Drive, Environment, Inertia, RollingResistance, Transmission, Tyres, Vehicle,
@@ -615,7 +615,7 @@ fn engine_table(ctx: &Ctx, e: &schema::Engine) -> Result<Engine, VehicleError> {
         }
         Some(n) => n,
         // Default: the speed of peak torque, inside the usable range.
-        None => curve.peak_torque_rpm().clamp(idle_speed, max_speed),
+        None => curve.peak_torque_rpm().0.clamp(idle_speed, max_speed),
     };
     let inertia = ctx.quantity(
         &e.inertia,
@@ -625,9 +625,9 @@ fn engine_table(ctx: &Ctx, e: &schema::Engine) -> Result<Engine, VehicleError> {
     )?;
     Ok(Engine {
         curve,
-        idle_speed,
-        max_speed,
-        launch_speed,
+        idle_speed: Rpm(idle_speed),
+        max_speed: Rpm(max_speed),
+        launch_speed: Rpm(launch_speed),
         inertia,
     })
 }
@@ -669,7 +669,7 @@ fn motor_table(ctx: &Ctx, m: &schema::Motor) -> Result<Motor, VehicleError> {
             }
             Ok(Motor {
                 map: MotorMap::Curve(c),
-                max_speed,
+                max_speed: Rpm(max_speed),
                 inertia,
             })
         }
@@ -709,7 +709,7 @@ fn motor_table(ctx: &Ctx, m: &schema::Motor) -> Result<Motor, VehicleError> {
                     peak_torque,
                     peak_power,
                 },
-                max_speed,
+                max_speed: Rpm(max_speed),
                 inertia,
             })
         }

@@ -5,7 +5,7 @@
 
 use std::path::{Path, PathBuf};
 use vperf::model::fixtures::{electric_car, generic_car};
-use vperf::model::powertrain::{MotorMap, PowerUnit};
+use vperf::model::powertrain::{MotorMap, PowerUnit, Rpm};
 use vperf::model::vehicle::{Drive, RollingResistance};
 use vperf::model::Vehicle;
 use vperf::vehicle::{self, Override, VehicleError};
@@ -1007,19 +1007,19 @@ fn every_unit_form_in_the_file() {
         (
             "# idle_speed",
             "idle_speed = \"104.71975511965977 rad/s\"",
-            |v| v.power.min_speed(),
+            |v| v.power.min_speed().0,
             1000.0,
         ),
         (
             "# idle_speed",
             "idle_speed = \"1500 rpm\"",
-            |v| v.power.min_speed(),
+            |v| v.power.min_speed().0,
             1500.0,
         ),
         (
             "# max_speed = \"6200",
             "max_speed = 5500",
-            |v| v.power.max_speed(),
+            |v| v.power.max_speed().0,
             5500.0,
         ),
     ];
@@ -1071,7 +1071,7 @@ fn torque_unit_and_motor_units() {
     assert!(close(peak_power, 149_139.974_316_454));
     // 1571 rad/s × 60 / 2π = 15001.8604 rpm
     assert!(close(
-        m.max_speed,
+        m.max_speed.0,
         1571.0 * 60.0 / (2.0 * std::f64::consts::PI)
     ));
     let v = ok(&motor(
@@ -1094,8 +1094,8 @@ fn torque_unit_and_motor_units() {
     let v = ok(&motor(
         "torque_curve = [[0, 300], [5000, 300], [15000, 100]]\ntorque_unit = \"N m\"",
     ));
-    assert_eq!(v.power.max_speed(), 15000.0);
-    assert_eq!(v.power.torque(0.0), Some(300.0));
+    assert_eq!(v.power.max_speed(), Rpm(15000.0));
+    assert_eq!(v.power.torque(Rpm(0.0)), Some(300.0));
 }
 
 #[test]
@@ -1217,7 +1217,7 @@ fn defaults_and_explicit_engine_speeds() {
     // first point, last point, speed of the 160 N·m peak
     assert_eq!(
         (e.idle_speed, e.max_speed, e.launch_speed),
-        (1000.0, 6000.0, 3500.0)
+        (Rpm(1000.0), Rpm(6000.0), Rpm(3500.0))
     );
     assert_eq!(v.body.aero_height, v.body.cg_height);
     assert_eq!(v.environment.air_density, 1.225);
@@ -1232,12 +1232,12 @@ fn defaults_and_explicit_engine_speeds() {
     let PowerUnit::Engine(e) = &v.power else {
         panic!()
     };
-    assert_eq!(e.launch_speed, 3000.0);
+    assert_eq!(e.launch_speed, Rpm(3000.0));
     let v = ok(&edit("# launch_speed", "launch_speed = \"2500 rpm\""));
     let PowerUnit::Engine(e) = &v.power else {
         panic!()
     };
-    assert_eq!(e.launch_speed, 2500.0);
+    assert_eq!(e.launch_speed, Rpm(2500.0));
     let v = ok(&edit("front_weight", "cg_to_front_axle = \"1.17 m\""));
     assert_eq!(v.body.cg_to_front_axle, 1.17);
     let v = ok(&edit(

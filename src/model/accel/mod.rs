@@ -31,7 +31,7 @@
 
 use super::adhesion::Limit;
 use super::numeric::rk4;
-use super::powertrain::{rpm_to_rad_s, MotorMap, PowerUnit};
+use super::powertrain::{MotorMap, PowerUnit, Rpm};
 use super::road::Road;
 use super::run::{self, Dynamics, Mode, State, Trajectory};
 use super::vehicle::Vehicle;
@@ -462,7 +462,7 @@ impl Vehicle {
         let accel = (traction - resistance) / (self.mass_factor(gear) * self.body.mass);
         GearState {
             phase,
-            rpm,
+            rpm: rpm.0,
             traction,
             limit,
             resistance,
@@ -477,7 +477,7 @@ impl Vehicle {
         let resistance = self.resistance(v, road).total();
         GearState {
             phase: Phase::Shift,
-            rpm: self.rpm_at_speed(gear, v),
+            rpm: self.rpm_at_speed(gear, v).0,
             traction: 0.0,
             limit: Limit::Engine,
             resistance,
@@ -492,7 +492,7 @@ impl Vehicle {
             PowerUnit::Engine(e) => {
                 let mut r = e.curve.event_rpm();
                 if gear == 0 {
-                    r.push(e.launch_speed);
+                    r.push(e.launch_speed.0);
                 }
                 r
             }
@@ -501,7 +501,7 @@ impl Vehicle {
                     peak_torque,
                     peak_power,
                 } if *peak_torque > 0.0 => {
-                    vec![peak_power / peak_torque / rpm_to_rad_s(1.0)]
+                    vec![peak_power / peak_torque / Rpm(1.0).rad_s()]
                 }
                 MotorMap::TorquePower { .. } => Vec::new(),
                 MotorMap::Curve(c) => c.event_rpm(),
@@ -509,7 +509,7 @@ impl Vehicle {
         };
         rpm.retain(|n| n.is_finite());
         rpm.into_iter()
-            .map(|n| self.speed_at_rpm(gear, n))
+            .map(|n| self.speed_at_rpm(gear, Rpm(n)))
             .collect()
     }
 
@@ -530,7 +530,7 @@ impl Vehicle {
                 return Err(AccelError::HeldGearOutOfRange {
                     gear: g,
                     speed: v0,
-                    engine_rpm: self.rpm_at_speed(g, v0),
+                    engine_rpm: self.rpm_at_speed(g, v0).0,
                 })
             }
             Some(g) => g,

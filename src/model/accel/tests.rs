@@ -1,6 +1,6 @@
 use super::*;
 use crate::model::fixtures::{electric_car, generic_car};
-use crate::model::powertrain::{Motor, MotorMap, PowerUnit};
+use crate::model::powertrain::{Motor, MotorMap, PowerUnit, Rpm};
 use crate::model::vehicle::{Drive, RollingResistance};
 
 const KMH: f64 = 1.0 / 3.6;
@@ -53,7 +53,7 @@ fn constant_force_car(peak_torque: f64) -> Vehicle {
             peak_torque,
             peak_power: 1e12,
         },
-        max_speed: 1e6,
+        max_speed: Rpm(1e6),
         inertia: None,
     });
     v.body.drag_coefficient = 0.0;
@@ -216,7 +216,7 @@ fn constant_power_without_drag_between_two_speeds() {
             peak_torque: 300.0,
             peak_power: 60_000.0,
         },
-        max_speed: 1e6,
+        max_speed: Rpm(1e6),
         inertia: None,
     });
     let (gm, pw) = (1.1 * 1800.0, 0.95 * 60_000.0);
@@ -304,7 +304,7 @@ fn engine_launch_slips_at_launch_speed_with_closed_form_duration() {
     let fp = fl - 0.012 * 1400.0 * 9.81;
     let k = 0.5 * 1.225 * 0.30 * 2.8;
     let gamma = 1.04 + 0.0025 * (3.3f64 * 3.85).powi(2);
-    let (vt, vl) = ((fp / k).sqrt(), car.speed_at_rpm(0, 3500.0));
+    let (vt, vl) = ((fp / k).sqrt(), car.speed_at_rpm(0, Rpm(3500.0)));
     let tau = gamma * 1400.0 * vt / fp;
     let t_slip = time_to(&r, vl);
     assert!(rel(t_slip, tau * (vl / vt).atanh()) < 1e-10, "{t_slip}");
@@ -324,7 +324,7 @@ fn engine_launch_slips_at_launch_speed_with_closed_form_duration() {
     // After the slip the engine speed follows the road speed.
     let after = r.samples.iter().find(|s| s.phase == Phase::Drive).unwrap();
     assert!(
-        after.speed >= vl && (after.engine_rpm - car.rpm_at_speed(0, after.speed)).abs() < 1e-9
+        after.speed >= vl && (after.engine_rpm - car.rpm_at_speed(0, after.speed).0).abs() < 1e-9
     );
     assert!(
         rel(r.max_accel, fp / (gamma * 1400.0)) < 1e-12,
@@ -399,7 +399,7 @@ fn time_domain_run_equals_the_one_over_a_integral_without_shift_time() {
         let r = run(&car, &road, opts());
         for (v0, v1) in [
             (0.0, 100.0 * KMH),
-            (car.speed_at_rpm(0, 3500.0), 150.0 * KMH),
+            (car.speed_at_rpm(0, Rpm(3500.0)), 150.0 * KMH),
         ] {
             let quad = car.inverse_accel_integral(&road, v0, v1).unwrap();
             let t = time_to(&r, v1) - if v0 > 0.0 { time_to(&r, v0) } else { 0.0 };
@@ -728,7 +728,7 @@ fn max_accel_is_the_highest_acceleration_of_the_envelope() {
     // 160 N·m peak in first gear, not at rest.
     let mut car = peaky_car();
     if let PowerUnit::Engine(e) = &mut car.power {
-        e.launch_speed = 2000.0;
+        e.launch_speed = Rpm(2000.0);
     }
     let road = dry();
     let r = run(&car, &road, opts());
@@ -749,7 +749,7 @@ fn max_accel_is_the_highest_acceleration_of_the_envelope() {
     // 3500 rpm the torque falls: the peak is the curve's corner at 3500 rpm
     // in first gear (a corner is an event, so a sample sits on it).
     let corner = car
-        .acceleration_in_gear(0, car.speed_at_rpm(0, 3500.0), &road)
+        .acceleration_in_gear(0, car.speed_at_rpm(0, Rpm(3500.0)), &road)
         .unwrap();
     assert!(
         rel(r.max_accel, corner) < 1e-12,

@@ -58,7 +58,7 @@
 use super::accel::{AccelError, AccelOptions, AccelSample, Phase, MIN_ACCEL};
 use super::adhesion::Limit;
 use super::numeric::solve_linear;
-use super::powertrain::PowerUnit;
+use super::powertrain::{PowerUnit, Rpm};
 use super::road::Road;
 use super::run::{self, Dynamics, Mode, Trajectory};
 use super::surface::{MagicFormula, DEFAULT_SURFACE};
@@ -377,8 +377,8 @@ impl Model {
     }
 
     /// Engine speed (rpm) the wheels impose in `gear` through the differential.
-    fn rpm_of(&self, gear: usize, wc: f64) -> f64 {
-        wc * self.vehicle.transmission.overall_ratio(gear) * 60.0 / (2.0 * PI)
+    fn rpm_of(&self, gear: usize, wc: f64) -> Rpm {
+        Rpm(wc * self.vehicle.transmission.overall_ratio(gear) * 60.0 / (2.0 * PI))
     }
 
     /// The speed the engine sees, `r ω_c (1 − driveline slip)`: the vehicle
@@ -480,7 +480,7 @@ impl Model {
             share,
             torque_f: p * tc,
             torque_r: q * tc,
-            engine_rpm,
+            engine_rpm: engine_rpm.0,
             rolling: (mrf + mrr) / r,
             external,
         }

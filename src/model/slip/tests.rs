@@ -2,7 +2,7 @@ use super::*;
 use crate::model::accel::QUARTER_MILE;
 use crate::model::accel::{Outcome, Shift, ShiftReason};
 use crate::model::fixtures::{electric_car, generic_car};
-use crate::model::powertrain::{rpm_to_rad_s, Motor, MotorMap};
+use crate::model::powertrain::{Motor, MotorMap, Rpm};
 use crate::model::surface::surface;
 use crate::model::vehicle::RollingResistance;
 
@@ -55,7 +55,7 @@ fn constant_torque_car() -> Vehicle {
             peak_torque: 300.0,
             peak_power: 1e12,
         },
-        max_speed: 6000.0,
+        max_speed: Rpm(6000.0),
         inertia: None,
     });
     v
@@ -218,7 +218,7 @@ fn wheel_on_frictionless_ground_spins_up_at_t_over_j() {
     let r = slip_run(&car, &road, &AccelOptions::default(), &so);
     assert_eq!(r.outcome, Outcome::RevLimit);
     let tw = 300.0 * 9.0 * 0.95;
-    let w_end = rpm_to_rad_s(6000.0) / 9.0;
+    let w_end = Rpm(6000.0).rad_s() / 9.0;
     let t_end = 1.2 * w_end / tw;
     assert!((t_end - 0.032_661).abs() < 1e-6, "{t_end}");
     assert!(
@@ -299,7 +299,7 @@ fn steady_state_slip_balances_the_wheel_torque() {
     assert_eq!(run.outcome, Outcome::TopSpeed);
     let s = run.end();
     assert!(s.base.accel < MIN_ACCEL);
-    let t = car.power.torque(s.base.engine_rpm).expect("in range")
+    let t = car.power.torque(Rpm(s.base.engine_rpm)).expect("in range")
         * car.transmission.overall_ratio(top.gear)
         * car.transmission.efficiency;
     let r = car.tyres.rolling_radius;
