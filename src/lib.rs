@@ -9,6 +9,16 @@
 //! - [`error`]: the error of a run and its exit status.
 //! - [`main`]: the whole `vperf` command line, as the binary runs it.
 //!
+//! ```
+//! // 0–100 km/h of a bundled example, as `vperf accel generic-car` reports it.
+//! let ex = vperf::examples::find("generic-car").unwrap();
+//! let car = vperf::vehicle::parse(ex.text, "generic-car", None, &[]).unwrap();
+//! let dry = vperf::model::Road::level(1.0);
+//! let run = car.accelerate(&dry, &Default::default()).unwrap();
+//! let t = run.time_to_speed(&[100.0 / 3.6])[0].time.unwrap();
+//! assert!((t - 13.516).abs() < 1e-3, "{t}");
+//! ```
+//!
 //! Inside the crate: `cli` and `cmd` (the command line, one module per
 //! subcommand), `output` (CSV, JSON and PNG writers), `diagram` (each
 //! command's diagram as a plot figure) and `csvdiff` (`vperf diff`).
