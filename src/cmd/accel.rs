@@ -32,14 +32,16 @@ use crate::cli::values::{List, Measure, SurfaceName};
 use crate::cli::{AccelArgs, RoadArgs, TyreModel};
 use crate::diagram;
 use crate::model::accel::{
-    AccelError, AccelOptions, AccelRun, AccelSample, DistanceMark, Outcome, ShiftEvent, SpeedMark,
-    DEFAULT_DT, DEFAULT_EVERY, MAX_DT, MAX_TIME, MIN_DT, QUARTER_MILE,
+    AccelError, AccelOptions, AccelSample, DistanceMark, InverseAccelRow, Outcome, ShiftEvent,
+    SpeedMark, DEFAULT_DT, DEFAULT_EVERY, MAX_DT, MAX_TIME, MIN_DT, QUARTER_MILE,
 };
-use crate::model::slip::{SlipOptions, SlipRun, SlipSample, MAX_SLIP_DT, MIN_SLIP_DT, SLIP_DT};
+use crate::model::run::{Dynamics, RunSample, Trajectory};
+use crate::model::slip::{SlipOptions, SlipSample, SplitPoint, MAX_SLIP_DT, MIN_SLIP_DT, SLIP_DT};
 use crate::model::surface::MagicFormula;
 use crate::model::vehicle::Drive;
 use crate::model::{Road, Vehicle};
-use crate::output::report::{Cell, Column, Report, Summary, Table};
+use crate::output::report::Summary;
+use crate::output::table::{Col, Column, Document, Exported, Tabular, Val};
 use crate::units::{Quantity, UnitSystem};
 use crate::{Error, Result};
 use serde_json::{json, Value};
@@ -126,13 +128,6 @@ impl Plan {
     }
 }
 
-/// The report of a run and the notes to print on stderr before it.
-#[derive(Debug, Clone)]
-pub struct AccelReport {
-    pub report: Report,
-    pub notes: Vec<String>,
-}
-
 pub fn run(args: &AccelArgs) -> Result<()> {
     let c = &args.common;
     let u = c.out.units;
@@ -141,37 +136,43 @@ pub fn run(args: &AccelArgs) -> Result<()> {
     let plan = options(args, u)?;
     let v = &loaded.vehicle;
     let mut cond = super::conditions(&c.road, &road, u);
-    let out = if plan.curves {
-        curves(v, &road, &plan, u)?
-    } else if plan.tyre_model == TyreModel::QuasiStatic {
-        build(v, &road, &plan, u)?
+    let (out, stem) = (&c.out, &loaded.stem);
+    if plan.curves {
+        let r = curves(v, &road, &plan, u)?;
+        notes(&r.notes);
+        let plot = || diagram::accel::curves_figure(&r, diagram::accel::default_mark(&r, u), &cond);
+        return emit(&Exported::new(&r, u), out, stem, Some(&plot));
+    }
+    if plan.tyre_model == TyreModel::QuasiStatic {
+        let r = build(v, &road, &plan, u)?;
+        notes(&r.notes);
+        let plot = || diagram::accel::figure(&r, &cond);
+        return emit(&Exported::new(&r, u), out, stem, Some(&plot));
+    }
+    let tyre = tyre_curve(v, &c.road)?;
+    let road = tyre.road(&road);
+    cond.mu = road.mu;
+    if tyre.source == VEHICLE_CURVE {
+        cond.surface = None;
+    }
+    if plan.sweep.is_some() {
+        let r = sweep(v, &road, &plan, &tyre, u)?;
+        notes(&r.notes);
+        let plot = || diagram::accel::sweep_figure(&r, &cond);
+        emit(&Exported::new(&r, u), out, stem, Some(&plot))
     } else {
-        let tyre = tyre_curve(v, &c.road)?;
-        let road = tyre.road(&road);
-        cond.mu = road.mu;
-        if tyre.source == VEHICLE_CURVE {
-            cond.surface = None;
-        }
-        if plan.sweep.is_some() {
-            sweep(v, &road, &plan, &tyre, u)?
-        } else {
-            build_slip(v, &road, &plan, &tyre, u)?
-        }
-    };
-    for n in &out.notes {
+        let r = build_slip(v, &road, &plan, &tyre, u)?;
+        notes(&r.notes);
+        let plot = || diagram::accel::figure(&r, &cond);
+        emit(&Exported::new(&r, u), out, stem, Some(&plot))
+    }
+}
+
+/// The notes of a result, on stderr before it.
+fn notes(notes: &[String]) {
+    for n in notes {
         eprintln!("vperf: note: {n}");
     }
-    let report = &out.report;
-    let plot = || {
-        if plan.curves {
-            diagram::accel::curves_figure(report, diagram::accel::default_mark(report), &cond)
-        } else if plan.sweep.is_some() {
-            diagram::accel::sweep_figure(report, &cond)
-        } else {
-            diagram::accel::figure(report, &cond)
-        }
-    };
-    emit(report, &c.out, &loaded.stem, Some(&plot))
 }
 
 /// The `source` of the vehicle file's own tyre curve.
@@ -234,27 +235,382 @@ pub fn tyre_curve(v: &Vehicle, args: &RoadArgs) -> Result<TyreCurve> {
     })
 }
 
-/// The summary keys that say which run was made: `from_`/`to_` speed as
-/// given, the shift strategy (`hold` with `--gear`) and the held gear.
-fn run_keys(s: &mut Summary, plan: &Plan, speed_key: &str) {
-    let opts = &plan.run;
-    s.value(&format!("from_{speed_key}"), plan.from.label.into())
-        .value(
-            &format!("to_{speed_key}"),
-            plan.to.map_or(Value::Null, |m| m.label.into()),
-        )
-        .value(
-            "shift",
-            if opts.hold_gear.is_some() {
-                "hold".into()
+/// The summary keys that say which run was made.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RunKeys {
+    /// `--from` as given, display units.
+    pub from: f64,
+    /// `--to` as given, display units.
+    pub to: Option<f64>,
+    /// The shift strategy's name, `hold` with `--gear`.
+    pub shift: &'static str,
+    /// The held gear, index from 0.
+    pub held_gear: Option<usize>,
+}
+
+impl RunKeys {
+    fn of(plan: &Plan) -> RunKeys {
+        let opts = &plan.run;
+        RunKeys {
+            from: plan.from.label,
+            to: plan.to.map(|m| m.label),
+            shift: if opts.hold_gear.is_some() {
+                "hold"
             } else {
-                opts.shift.name().into()
+                opts.shift.name()
             },
-        )
-        .value(
-            "held_gear",
-            opts.hold_gear.map_or(Value::Null, |g| (g + 1).into()),
+            held_gear: opts.hold_gear,
+        }
+    }
+
+    /// `from_`/`to_` speed as given, the shift strategy and the held gear.
+    fn write(&self, s: &mut Summary) {
+        s.display("from_speed", Quantity::Speed, self.from);
+        match self.to {
+            Some(to) => s.display("to_speed", Quantity::Speed, to),
+            None => s.num("to_speed", Quantity::Speed, None),
+        };
+        s.value("shift", self.shift.into())
+            .gear("held_gear", self.held_gear);
+    }
+}
+
+/// A speed mark and when the run (or the 1/a integral) reached it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SpeedHit {
+    pub mark: Mark,
+    /// s; `None` where it was never reached.
+    pub time: Option<f64>,
+    /// m
+    pub distance: Option<f64>,
+}
+
+/// A distance mark and when the run covered it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DistanceHit {
+    pub mark: Mark,
+    /// s; `None` where it was never covered.
+    pub time: Option<f64>,
+    /// m/s
+    pub speed: Option<f64>,
+}
+
+/// The end of a finished run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Finish {
+    /// The last sample (its quasi-static part for the slip model).
+    pub end: AccelSample,
+    pub shifts: Vec<ShiftEvent>,
+    pub outcome: Outcome,
+    /// m/s²
+    pub max_accel: f64,
+}
+
+/// How a run went: it ran, or the vehicle cannot accelerate (a valid
+/// answer, see the module notes).
+#[derive(Debug, Clone, PartialEq)]
+pub enum Ending {
+    Ran(Finish),
+    /// It cannot move off (a steep grade).
+    CannotMoveOff,
+    /// It starts at or above what it can reach.
+    NoAcceleration,
+}
+
+impl Ending {
+    /// The finished run, if there is one.
+    pub fn finish(&self) -> Option<&Finish> {
+        match self {
+            Ending::Ran(f) => Some(f),
+            _ => None,
+        }
+    }
+}
+
+/// The result of a time-series run (SI): `S` is [`AccelSample`] for the
+/// quasi-static model, [`SlipSample`] for the tyre-slip one.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AccelResult<S = AccelSample> {
+    pub vehicle: String,
+    pub keys: RunKeys,
+    pub tyre_model: TyreModel,
+    /// The front share of the drive torque; `None` for an AWD without a
+    /// fixed share (`"ideal"`).
+    pub front_share: Option<f64>,
+    /// The rows at `--every`, the end of the run last; empty without a run.
+    pub samples: Vec<S>,
+    pub marks: Vec<SpeedHit>,
+    pub distance_marks: Vec<DistanceHit>,
+    pub ending: Ending,
+    /// The slip model's tyre curve.
+    pub tyre: Option<TyreCurve>,
+    /// Notes for stderr.
+    pub notes: Vec<String>,
+}
+
+/// The result of a tyre-slip run.
+pub type SlipResult = AccelResult<SlipSample>;
+
+/// A sample type with its columns: the quasi-static ones, and the slip
+/// model's after them.
+pub trait SampleColumns: Sized + 'static {
+    /// Every column of a row of this sample.
+    fn columns() -> Vec<Col<'static, Self>>;
+}
+
+impl SampleColumns for AccelSample {
+    fn columns() -> Vec<Col<'static, AccelSample>> {
+        type S = AccelSample;
+        vec![
+            Col::num(Column::new("time", Quantity::Time), |r: &S| r.time),
+            Col::num(Column::new("speed", Quantity::Speed), |r: &S| r.speed),
+            Col::num(Column::new("distance", Quantity::Distance), |r: &S| {
+                r.distance
+            }),
+            Col::num(Column::plain("gear", 0), |r: &S| {
+                Val::Int(r.gear as i64 + 1)
+            }),
+            Col::num(Column::new("engine", Quantity::Rpm), |r: &S| r.engine_rpm),
+            Col::num(Column::new("accel", Quantity::Accel), |r: &S| r.accel),
+            Col::num(Column::new("traction", Quantity::Force), |r: &S| r.traction),
+            Col::num(Column::new("resistance", Quantity::Force), |r: &S| {
+                r.resistance
+            }),
+        ]
+    }
+}
+
+impl SampleColumns for SlipSample {
+    fn columns() -> Vec<Col<'static, SlipSample>> {
+        type S = SlipSample;
+        let force = |n: &str| Column::new(n, Quantity::Force);
+        let mut c: Vec<Col<'static, S>> = AccelSample::columns()
+            .into_iter()
+            .map(|c| c.lift(|r: &S| &r.base))
+            .collect();
+        c.extend([
+            Col::num(Column::plain("slip_front", 4), |r: &S| r.slip_front),
+            Col::num(Column::plain("slip_rear", 4), |r: &S| r.slip_rear),
+            Col::num(force("fx_front"), |r: &S| r.fx_front),
+            Col::num(force("fx_rear"), |r: &S| r.fx_rear),
+            Col::num(force("fz_front"), |r: &S| r.fz_front),
+            Col::num(force("fz_rear"), |r: &S| r.fz_rear),
+            Col::num(Column::plain("wheel_rpm_front", 1), |r: &S| {
+                r.wheel_rpm_front()
+            }),
+            Col::num(Column::plain("wheel_rpm_rear", 1), |r: &S| {
+                r.wheel_rpm_rear()
+            }),
+        ]);
+        c
+    }
+}
+
+impl<S: SampleColumns> Tabular for AccelResult<S> {
+    type Row = S;
+    fn rows(&self) -> &[S] {
+        &self.samples
+    }
+    fn columns(&self) -> Vec<Col<'_, S>> {
+        S::columns()
+    }
+}
+
+/// The `time_to_speed` list of a summary.
+fn write_speed_hits(s: &mut Summary, hits: &[SpeedHit]) {
+    s.list("time_to_speed", hits, |h, e| {
+        e.display("speed", Quantity::Speed, h.mark.label)
+            .num("time", Quantity::Time, h.time)
+            .num("distance", Quantity::Distance, h.distance);
+    });
+}
+
+impl<S: SampleColumns> Document for AccelResult<S> {
+    fn command(&self) -> &'static str {
+        "accel"
+    }
+    fn vehicle(&self) -> &str {
+        &self.vehicle
+    }
+    fn summary(&self, s: &mut Summary) {
+        self.keys.write(s);
+        s.value("tyre_model", self.tyre_model.name().into()).value(
+            "front_torque_share",
+            self.front_share.map_or("ideal".into(), Value::from),
         );
+        match self.ending {
+            Ending::CannotMoveOff => s.value("outcome", "cannot_move_off".into()),
+            Ending::NoAcceleration => s.value("outcome", "no_acceleration".into()),
+            Ending::Ran(_) => s,
+        };
+        write_speed_hits(s, &self.marks);
+        s.list("time_to_distance", &self.distance_marks, |h, e| {
+            e.display("distance", Quantity::Distance, h.mark.label)
+                .num("time", Quantity::Time, h.time)
+                .num("speed", Quantity::Speed, h.speed);
+        });
+        match self.ending.finish() {
+            None => {
+                s.num("final_speed", Quantity::Speed, None)
+                    .num("final_distance", Quantity::Distance, None)
+                    .num("duration", Quantity::Time, None)
+                    .num("max_accel", Quantity::Accel, None)
+                    .value("shifts", Value::Array(Vec::new()));
+            }
+            Some(f) => {
+                let end = &f.end;
+                s.value("outcome", f.outcome.name().into())
+                    .num("final_speed", Quantity::Speed, Some(end.speed))
+                    .num("final_distance", Quantity::Distance, Some(end.distance))
+                    .num("duration", Quantity::Time, Some(end.time))
+                    .num("max_accel", Quantity::Accel, Some(f.max_accel))
+                    .list("shifts", &f.shifts, |sh, e| {
+                        e.value("from_gear", (sh.from_gear + 1).into())
+                            .value("to_gear", (sh.to_gear + 1).into())
+                            .num("speed", Quantity::Speed, Some(sh.speed))
+                            .num("time", Quantity::Time, Some(sh.time))
+                            .num("engine", Quantity::Rpm, Some(sh.engine_rpm))
+                            .value("reason", sh.reason.name().into());
+                    });
+            }
+        }
+        if let Some(tyre) = &self.tyre {
+            s.value("tyre_curve", tyre_value(tyre));
+        }
+    }
+}
+
+/// The result of `--split-sweep` (SI).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SweepResult {
+    pub vehicle: String,
+    pub keys: RunKeys,
+    /// `--distance`, m.
+    pub distance: Option<f64>,
+    /// What the runs are timed at: `distance`, `speed` (`--to`) or `none`.
+    pub timed_at: &'static str,
+    pub tyre: TyreCurve,
+    /// One point per share, in the order of the shares.
+    pub points: Vec<SplitPoint>,
+    /// Index of the fastest point.
+    pub best: Option<usize>,
+    /// Notes for stderr.
+    pub notes: Vec<String>,
+}
+
+impl SweepResult {
+    /// The fastest run's point.
+    pub fn best_point(&self) -> Option<&SplitPoint> {
+        self.best.map(|i| &self.points[i])
+    }
+}
+
+impl Tabular for SweepResult {
+    type Row = SplitPoint;
+    fn rows(&self) -> &[SplitPoint] {
+        &self.points
+    }
+    fn columns(&self) -> Vec<Col<'_, SplitPoint>> {
+        type P = SplitPoint;
+        vec![
+            Col::num(Column::plain("front_torque_share", 4), |p: &P| {
+                p.front_share
+            }),
+            Col::num(Column::new("time", Quantity::Time), |p: &P| p.time),
+            Col::num(Column::new("speed", Quantity::Speed), |p: &P| p.speed),
+        ]
+    }
+}
+
+impl Document for SweepResult {
+    fn command(&self) -> &'static str {
+        "accel"
+    }
+    fn vehicle(&self) -> &str {
+        &self.vehicle
+    }
+    fn summary(&self, s: &mut Summary) {
+        self.keys.write(s);
+        let best = self.best_point();
+        s.num("distance", Quantity::Distance, self.distance)
+            .value("timed_at", self.timed_at.into())
+            .value("tyre_model", TyreModel::Slip.name().into())
+            .value("tyre_curve", tyre_value(&self.tyre))
+            .value("runs", self.points.len().into())
+            .plain("best_front_torque_share", best.map(|p| p.front_share))
+            .num("best_time", Quantity::Time, best.and_then(|p| p.time))
+            .num("best_speed", Quantity::Speed, best.and_then(|p| p.speed));
+    }
+}
+
+/// The result of `--curves`: the 1/a table and the 1/a-integral times to
+/// the speed marks (SI).
+#[derive(Debug, Clone, PartialEq)]
+pub struct InverseResult {
+    pub vehicle: String,
+    /// `--from` as given, display units.
+    pub from: f64,
+    pub gears: usize,
+    pub rows: Vec<InverseAccelRow>,
+    pub marks: Vec<SpeedHit>,
+    /// Notes for stderr.
+    pub notes: Vec<String>,
+}
+
+impl Tabular for InverseResult {
+    type Row = InverseAccelRow;
+    fn rows(&self) -> &[InverseAccelRow] {
+        &self.rows
+    }
+    fn columns(&self) -> Vec<Col<'_, InverseAccelRow>> {
+        type R = InverseAccelRow;
+        let mut c = vec![Col::num(Column::new("speed", Quantity::Speed), |r: &R| {
+            r.speed
+        })];
+        c.extend((0..self.gears).map(|g| {
+            Col::num(
+                Column::new(format!("gear{}_accel", g + 1), Quantity::Accel),
+                move |r: &R| r.accel[g],
+            )
+        }));
+        c.extend((0..self.gears).map(|g| {
+            Col::num(
+                Column::new(format!("gear{}_inv_accel", g + 1), Quantity::InvAccel),
+                move |r: &R| r.inverse[g],
+            )
+        }));
+        c.extend([
+            Col::num(Column::plain("best_gear", 0), |r: &R| {
+                r.best_gear.map_or(Val::Empty, |g| Val::Int(g as i64 + 1))
+            }),
+            Col::num(Column::new("best_accel", Quantity::Accel), |r: &R| {
+                r.best_accel
+            }),
+            Col::num(
+                Column::new("best_inv_accel", Quantity::InvAccel),
+                |r: &R| r.best_inverse,
+            ),
+        ]);
+        c
+    }
+}
+
+impl Document for InverseResult {
+    fn command(&self) -> &'static str {
+        "accel"
+    }
+    fn vehicle(&self) -> &str {
+        &self.vehicle
+    }
+    fn summary(&self, s: &mut Summary) {
+        s.display("from_speed", Quantity::Speed, self.from)
+            .value(
+                "method",
+                "1/a integral over the best-gear envelope, no shift time".into(),
+            )
+            .value("gears", self.gears.into());
+        write_speed_hits(s, &self.marks);
+    }
 }
 
 fn usage(option: &str, e: impl std::fmt::Display) -> Error {
@@ -458,7 +814,13 @@ fn usage_of(e: &AccelError, v: &Vehicle) -> Error {
 }
 
 /// Why the run ended, as it reads after "the run ends".
-fn ending(outcome: Outcome, end: &AccelSample, v: &Vehicle, road: &Road, u: UnitSystem) -> String {
+fn ending_text(
+    outcome: Outcome,
+    end: &AccelSample,
+    v: &Vehicle,
+    road: &Road,
+    u: UnitSystem,
+) -> String {
     let at = speed_text(end.speed, u);
     match outcome {
         Outcome::TopSpeed => {
@@ -479,20 +841,6 @@ fn ending(outcome: Outcome, end: &AccelSample, v: &Vehicle, road: &Road, u: Unit
         Outcome::TimeCap => format!("the run stops at the {MAX_TIME} s time cap, {at}"),
         Outcome::Stalled => format!("the run stalls in a shift at {at}"),
     }
-}
-
-fn speed_mark_entry(
-    s: &Summary,
-    u: UnitSystem,
-    m: &Mark,
-    time: Option<f64>,
-    distance: Option<f64>,
-) -> Value {
-    let mut e = s.object();
-    e.value(&Quantity::Speed.name("speed", u), m.label.into())
-        .num("time", Quantity::Time, time)
-        .num("distance", Quantity::Distance, distance);
-    e.into_value()
 }
 
 /// The notes of speed marks the run or the integral never reached.
@@ -516,40 +864,6 @@ fn mark_notes(
             }
         })
         .collect()
-}
-
-/// What the summary reads of a finished run of either tyre model.
-struct Finished {
-    end: AccelSample,
-    shifts: Vec<ShiftEvent>,
-    outcome: Outcome,
-    max_accel: f64,
-    speed_hits: Vec<SpeedMark>,
-    distance_hits: Vec<DistanceMark>,
-}
-
-impl Finished {
-    fn of_accel(run: &AccelRun, plan: &Plan) -> Finished {
-        Finished {
-            end: *run.end(),
-            shifts: run.shifts.clone(),
-            outcome: run.outcome,
-            max_accel: run.max_accel,
-            speed_hits: run.time_to_speed(&plan.speed_marks()),
-            distance_hits: run.time_to_distance(&plan.distance_marks()),
-        }
-    }
-
-    fn of_slip(run: &SlipRun, plan: &Plan) -> Finished {
-        Finished {
-            end: run.end().base,
-            shifts: run.shifts.clone(),
-            outcome: run.outcome,
-            max_accel: run.max_accel,
-            speed_hits: run.time_to_speed(&plan.speed_marks()),
-            distance_hits: run.time_to_distance(&plan.distance_marks()),
-        }
-    }
 }
 
 impl Plan {
@@ -594,114 +908,101 @@ fn with_split(v: &Vehicle, split: Option<f64>) -> Cow<'_, Vehicle> {
     Cow::Owned(v)
 }
 
-/// The `front_torque_share` of the summary: the share of `--split` or of
-/// the vehicle's drive, `"ideal"` for an AWD without a fixed share.
-fn share_value(v: &Vehicle, plan: &Plan) -> Value {
-    match plan.split.or(v.transmission.drive.front_share()) {
-        Some(s) => s.into(),
-        None => "ideal".into(),
-    }
+/// The hits of the speed marks of a plan: `hit` of each mark, `None`
+/// without a run.
+fn speed_hits(plan: &Plan, hits: Option<Vec<SpeedMark>>) -> Vec<SpeedHit> {
+    plan.marks
+        .iter()
+        .enumerate()
+        .map(|(i, &mark)| {
+            let h = hits.as_ref().map(|h| h[i]);
+            SpeedHit {
+                mark,
+                time: h.and_then(|h| h.time),
+                distance: h.and_then(|h| h.distance),
+            }
+        })
+        .collect()
 }
 
-/// The summary of a run (or of no run) and the notes to print with it.
-fn summarise(
+/// The hits of the distance marks of a plan, `None` without a run.
+fn distance_hits(plan: &Plan, hits: Option<Vec<DistanceMark>>) -> Vec<DistanceHit> {
+    plan.distances
+        .iter()
+        .enumerate()
+        .map(|(i, &mark)| {
+            let h = hits.as_ref().map(|h| h[i]);
+            DistanceHit {
+                mark,
+                time: h.and_then(|h| h.time),
+                speed: h.and_then(|h| h.speed),
+            }
+        })
+        .collect()
+}
+
+/// The result of a run of either tyre model (or of no run), its rows at
+/// `--every` and the notes to print with it.
+fn time_series<S: RunSample, M: Dynamics<Sample = S>>(
     v: &Vehicle,
     road: &Road,
     plan: &Plan,
     u: UnitSystem,
-    run: Result<&Finished, &AccelError>,
-) -> (Summary, Vec<String>) {
-    let opts = &plan.run;
-    let mut s = Summary::new(u);
-    let speed_key = Quantity::Speed.name("speed", u);
-    run_keys(&mut s, plan, &speed_key);
-    s.value("tyre_model", plan.tyre_model.name().into())
-        .value("front_torque_share", share_value(v, plan));
+    run: Result<Trajectory<M>, AccelError>,
+) -> Result<AccelResult<S>> {
     let mut notes = Vec::new();
-    let run = match run {
-        Ok(run) => Some(run),
+    let (ending, samples, speed, distance) = match &run {
         Err(e) => {
             notes.push(format!("{e}; there is no run"));
-            s.value(
-                "outcome",
-                match e {
-                    AccelError::CannotMoveOff { .. } => "cannot_move_off",
-                    _ => "no_acceleration",
-                }
-                .into(),
-            );
-            None
+            let ending = match e {
+                AccelError::CannotMoveOff { .. } => Ending::CannotMoveOff,
+                _ => Ending::NoAcceleration,
+            };
+            (ending, Vec::new(), None, None)
+        }
+        Ok(run) => {
+            let rows = run.resample(plan.every).map_err(|e| usage("--every", e))?;
+            let samples = with_end(rows, *run.end(), |r| r.base().time, plan.every);
+            let finish = Finish {
+                end: *run.end().base(),
+                shifts: run.shifts.clone(),
+                outcome: run.outcome,
+                max_accel: run.max_accel,
+            };
+            (
+                Ending::Ran(finish),
+                samples,
+                Some(run.time_to_speed(&plan.speed_marks())),
+                Some(run.time_to_distance(&plan.distance_marks())),
+            )
         }
     };
-
-    let to_speed: Vec<Value> = plan
-        .marks
-        .iter()
-        .enumerate()
-        .map(|(i, m)| {
-            let h = run.map(|r| r.speed_hits[i]);
-            speed_mark_entry(&s, u, m, h.and_then(|h| h.time), h.and_then(|h| h.distance))
-        })
-        .collect();
-    let to_distance: Vec<Value> = plan
-        .distances
-        .iter()
-        .enumerate()
-        .map(|(i, m)| {
-            let h = run.map(|r| r.distance_hits[i]);
-            let mut e = s.object();
-            e.value(&Quantity::Distance.name("distance", u), m.label.into())
-                .num("time", Quantity::Time, h.and_then(|h| h.time))
-                .num("speed", Quantity::Speed, h.and_then(|h| h.speed));
-            e.into_value()
-        })
-        .collect();
-    s.value("time_to_speed", Value::Array(to_speed))
-        .value("time_to_distance", Value::Array(to_distance));
-
-    let Some(run) = run else {
-        s.num("final_speed", Quantity::Speed, None)
-            .num("final_distance", Quantity::Distance, None)
-            .num("duration", Quantity::Time, None)
-            .num("max_accel", Quantity::Accel, None)
-            .value("shifts", Value::Array(Vec::new()));
-        return (s, notes);
-    };
-
-    let end = run.end;
-    let shifts: Vec<Value> = run
-        .shifts
-        .iter()
-        .map(|sh| {
-            let mut e = s.object();
-            e.value("from_gear", (sh.from_gear + 1).into())
-                .value("to_gear", (sh.to_gear + 1).into())
-                .num("speed", Quantity::Speed, Some(sh.speed))
-                .num("time", Quantity::Time, Some(sh.time))
-                .num("engine", Quantity::Rpm, Some(sh.engine_rpm))
-                .value("reason", sh.reason.name().into());
-            e.into_value()
-        })
-        .collect();
-    s.value("outcome", run.outcome.name().into())
-        .num("final_speed", Quantity::Speed, Some(end.speed))
-        .num("final_distance", Quantity::Distance, Some(end.distance))
-        .num("duration", Quantity::Time, Some(end.time))
-        .num("max_accel", Quantity::Accel, Some(run.max_accel))
-        .value("shifts", Value::Array(shifts));
-
-    let why = ending(run.outcome, &end, v, road, u);
-    let reached: Vec<bool> = run.speed_hits.iter().map(|m| m.time.is_some()).collect();
-    notes.extend(mark_notes(&plan.marks, &reached, opts.from, &why, u));
-    if let Some(to) = plan.to {
-        if run.outcome != Outcome::ReachedSpeed {
-            notes.push(format!(
-                "--to {} is never reached ({why})",
-                mark_text(to.label, u)
-            ));
+    let marks = speed_hits(plan, speed);
+    if let Some(f) = ending.finish() {
+        let why = ending_text(f.outcome, &f.end, v, road, u);
+        let reached: Vec<bool> = marks.iter().map(|m| m.time.is_some()).collect();
+        notes.extend(mark_notes(&plan.marks, &reached, plan.run.from, &why, u));
+        if let Some(to) = plan.to {
+            if f.outcome != Outcome::ReachedSpeed {
+                notes.push(format!(
+                    "--to {} is never reached ({why})",
+                    mark_text(to.label, u)
+                ));
+            }
         }
     }
-    (s, notes)
+    Ok(AccelResult {
+        vehicle: v.name.clone(),
+        keys: RunKeys::of(plan),
+        tyre_model: plan.tyre_model,
+        front_share: plan.split.or(v.transmission.drive.front_share()),
+        samples,
+        marks,
+        distance_marks: distance_hits(plan, distance),
+        ending,
+        tyre: None,
+        notes,
+    })
 }
 
 /// The rows at `--every`, ending with the end of the run at its own time,
@@ -717,51 +1018,12 @@ fn with_end<S: Copy>(mut rows: Vec<S>, end: S, time: impl Fn(&S) -> f64, every: 
     rows
 }
 
-/// The columns of a quasi-static run, the first of a slip run's.
-fn run_columns() -> Vec<Column> {
-    vec![
-        Column::new("time", Quantity::Time),
-        Column::new("speed", Quantity::Speed),
-        Column::new("distance", Quantity::Distance),
-        Column::plain("gear", 0),
-        Column::new("engine", Quantity::Rpm),
-        Column::new("accel", Quantity::Accel),
-        Column::new("traction", Quantity::Force),
-        Column::new("resistance", Quantity::Force),
-    ]
-}
-
-/// The time-series report of a quasi-static run.
-pub fn build(v: &Vehicle, road: &Road, plan: &Plan, u: UnitSystem) -> Result<AccelReport> {
+/// The time series of a quasi-static run.
+pub fn build(v: &Vehicle, road: &Road, plan: &Plan, u: UnitSystem) -> Result<AccelResult> {
     check_gear(v, plan)?;
     let v = &*with_split(v, plan.split);
     let run = started(v.accelerate(road, &plan.run), v)?;
-    let finished = run.as_ref().map(|r| Finished::of_accel(r, plan));
-    let (s, notes) = summarise(v, road, plan, u, finished.as_ref().map_err(|e| *e));
-    let mut table = Table::new(run_columns());
-    if let Ok(run) = &run {
-        let rows = run.resample(plan.every).map_err(|e| usage("--every", e))?;
-        for r in &with_end(rows, *run.end(), |r| r.time, plan.every) {
-            table.push(row(r));
-        }
-    }
-    Ok(AccelReport {
-        report: report(v, u, s, table),
-        notes,
-    })
-}
-
-fn row(r: &AccelSample) -> Vec<Cell> {
-    vec![
-        Cell::Num(r.time),
-        Cell::Num(r.speed),
-        Cell::Num(r.distance),
-        Cell::Int(r.gear as i64 + 1),
-        r.engine_rpm.into(),
-        r.accel.into(),
-        r.traction.into(),
-        r.resistance.into(),
-    ]
+    time_series(v, road, plan, u, run)
 }
 
 /// The slip model's options of a plan and tyre curve.
@@ -788,61 +1050,24 @@ fn tyre_value(tyre: &TyreCurve) -> Value {
     })
 }
 
-/// The time-series report of a tyre-slip run on `road` (whose `mu` is the
-/// curve's peak, [`TyreCurve::road`]): the quasi-static columns and
-/// summary, plus each axle's slip, tyre force, normal load and wheel speed.
+/// The time series of a tyre-slip run on `road` (whose `mu` is the curve's
+/// peak, [`TyreCurve::road`]): the quasi-static columns and summary, plus
+/// each axle's slip, tyre force, normal load and wheel speed.
 pub fn build_slip(
     v: &Vehicle,
     road: &Road,
     plan: &Plan,
     tyre: &TyreCurve,
     u: UnitSystem,
-) -> Result<AccelReport> {
+) -> Result<SlipResult> {
     check_gear(v, plan)?;
     let run = started(
         v.accelerate_slip(road, &plan.run, &slip_options(plan, tyre)),
         v,
     )?;
-    let finished = run.as_ref().map(|r| Finished::of_slip(r, plan));
-    let (mut s, notes) = summarise(v, road, plan, u, finished.as_ref().map_err(|e| *e));
-    s.value("tyre_curve", tyre_value(tyre));
-    let mut columns = run_columns();
-    columns.extend([
-        Column::plain("slip_front", 4),
-        Column::plain("slip_rear", 4),
-        Column::new("fx_front", Quantity::Force),
-        Column::new("fx_rear", Quantity::Force),
-        Column::new("fz_front", Quantity::Force),
-        Column::new("fz_rear", Quantity::Force),
-        Column::plain("wheel_rpm_front", 1),
-        Column::plain("wheel_rpm_rear", 1),
-    ]);
-    let mut table = Table::new(columns);
-    if let Ok(run) = &run {
-        let rows = run.resample(plan.every).map_err(|e| usage("--every", e))?;
-        for r in &with_end(rows, *run.end(), |r| r.base.time, plan.every) {
-            table.push(slip_row(r));
-        }
-    }
-    Ok(AccelReport {
-        report: report(v, u, s, table),
-        notes,
-    })
-}
-
-fn slip_row(r: &SlipSample) -> Vec<Cell> {
-    let mut cells = row(&r.base);
-    cells.extend([
-        r.slip_front.into(),
-        r.slip_rear.into(),
-        r.fx_front.into(),
-        r.fx_rear.into(),
-        r.fz_front.into(),
-        r.fz_rear.into(),
-        r.wheel_rpm_front().into(),
-        r.wheel_rpm_rear().into(),
-    ]);
-    cells
+    let mut r = time_series(v, road, plan, u, run)?;
+    r.tyre = Some(*tyre);
+    Ok(r)
 }
 
 /// `--split-sweep`: one slip run per front share of the plan, each timed at
@@ -855,63 +1080,40 @@ pub fn sweep(
     plan: &Plan,
     tyre: &TyreCurve,
     u: UnitSystem,
-) -> Result<AccelReport> {
+) -> Result<SweepResult> {
     check_gear(v, plan)?;
     let shares = plan.sweep.as_deref().unwrap_or_default();
     let sw = v
         .split_sweep(road, &plan.run, &slip_options(plan, tyre), shares)
         .map_err(|e| usage_of(&e, v))?;
-    let mut table = Table::new(vec![
-        Column::plain("front_torque_share", 4),
-        Column::new("time", Quantity::Time),
-        Column::new("speed", Quantity::Speed),
-    ]);
-    for p in &sw.points {
-        table.push(vec![
-            Cell::Num(p.front_share),
-            p.time.into(),
-            p.speed.into(),
-        ]);
-    }
     let opts = &plan.run;
-    let mut s = Summary::new(u);
-    let speed_key = Quantity::Speed.name("speed", u);
-    let (mark, mark_label) = match (opts.distance_limit, plan.to) {
+    let (timed_at, mark_label) = match (opts.distance_limit, plan.to) {
         (Some(d), _) => ("distance", Quantity::Distance.convert(d, u)),
         (None, Some(to)) => ("speed", to.label),
         (None, None) => ("none", f64::NAN),
     };
-    run_keys(&mut s, plan, &speed_key);
-    s.num("distance", Quantity::Distance, opts.distance_limit)
-        .value("timed_at", mark.into())
-        .value("tyre_model", TyreModel::Slip.name().into())
-        .value("tyre_curve", tyre_value(tyre))
-        .value("runs", sw.points.len().into());
-    let best = sw.best.map(|i| sw.points[i]);
-    s.value(
-        "best_front_torque_share",
-        best.map_or(Value::Null, |p| p.front_share.into()),
-    )
-    .num("best_time", Quantity::Time, best.and_then(|p| p.time))
-    .num("best_speed", Quantity::Speed, best.and_then(|p| p.speed));
+    let result = SweepResult {
+        vehicle: v.name.clone(),
+        keys: RunKeys::of(plan),
+        distance: opts.distance_limit,
+        timed_at,
+        tyre: *tyre,
+        points: sw.points,
+        best: sw.best,
+        notes: Vec::new(),
+    };
 
     let mut notes = Vec::new();
-    let list = |f: &dyn Fn(&crate::model::slip::SplitPoint) -> bool| {
-        sw.points
+    let list = |f: &dyn Fn(&SplitPoint) -> bool| {
+        result
+            .points
             .iter()
             .filter(|p| f(p))
             .map(|p| trimmed(p.front_share, 4))
             .collect::<Vec<_>>()
     };
-    let mark_text = match mark {
-        "distance" => format!(
-            "{} {}",
-            trimmed(mark_label, 2),
-            match u {
-                UnitSystem::Si => "m",
-                UnitSystem::Us => "ft",
-            }
-        ),
+    let mark_text = match timed_at {
+        "distance" => format!("{} {}", trimmed(mark_label, 2), Quantity::Distance.label(u)),
         _ => self::mark_text(mark_label, u),
     };
     let no_start = list(&|p| p.outcome.is_none());
@@ -928,87 +1130,49 @@ pub fn sweep(
             short.join(", ")
         ));
     }
-    if best.is_none() {
+    if result.best.is_none() {
         notes.push(format!(
             "no run reaches {mark_text}; there is no best share"
         ));
     }
-    Ok(AccelReport {
-        report: report(v, u, s, table),
-        notes,
-    })
-}
-
-fn report(v: &Vehicle, u: UnitSystem, s: Summary, table: Table) -> Report {
-    Report {
-        vehicle: v.name.clone(),
-        command: "accel",
-        units: u,
-        summary: s.into_value(),
-        table,
-    }
+    Ok(SweepResult { notes, ..result })
 }
 
 /// The 1/a table of the graphical method on the speed grid `--step` from 0
 /// to the top gear's end, and the 1/a-integral times to the speed marks.
-pub fn curves(v: &Vehicle, road: &Road, plan: &Plan, u: UnitSystem) -> Result<AccelReport> {
+pub fn curves(v: &Vehicle, road: &Road, plan: &Plan, u: UnitSystem) -> Result<InverseResult> {
     let v = &*with_split(v, plan.split);
     let gears = v.transmission.gears();
     let top_end = v.gear_speed_range(gears - 1).1;
     let grid = speed_grid(plan.step, top_end, u)?;
-    let mut columns = vec![Column::new("speed", Quantity::Speed)];
-    columns.extend((1..=gears).map(|g| Column::new(format!("gear{g}_accel"), Quantity::Accel)));
-    columns
-        .extend((1..=gears).map(|g| Column::new(format!("gear{g}_inv_accel"), Quantity::InvAccel)));
-    columns.push(Column::plain("best_gear", 0));
-    columns.push(Column::new("best_accel", Quantity::Accel));
-    columns.push(Column::new("best_inv_accel", Quantity::InvAccel));
-    let mut table = Table::new(columns);
-    for r in v.inverse_accel_table(road, &grid) {
-        let mut cells = Vec::with_capacity(table.columns.len());
-        cells.push(Cell::Num(r.speed));
-        cells.extend(r.accel.iter().map(|&a| Cell::from(a)));
-        cells.extend(r.inverse.iter().map(|&i| Cell::from(i)));
-        cells.push(r.best_gear.map_or(Cell::Empty, |g| Cell::Int(g as i64 + 1)));
-        cells.push(r.best_accel.into());
-        cells.push(r.best_inverse.into());
-        table.push(cells);
-    }
-
+    let rows = v.inverse_accel_table(road, &grid);
     let from = plan.run.from;
-    let mut s = Summary::new(u);
-    s.value(
-        &format!("from_{}", Quantity::Speed.name("speed", u)),
-        plan.from.label.into(),
-    )
-    .value(
-        "method",
-        "1/a integral over the best-gear envelope, no shift time".into(),
-    )
-    .value("gears", gears.into());
-    let hits: Vec<_> = plan
+    let marks: Vec<SpeedHit> = plan
         .marks
         .iter()
-        .map(|m| {
-            v.inverse_accel_integral(road, from, m.si)
-                .filter(|_| m.si >= from)
+        .map(|&mark| {
+            let h = v
+                .inverse_accel_integral(road, from, mark.si)
+                .filter(|_| mark.si >= from);
+            SpeedHit {
+                mark,
+                time: h.map(|e| e.time),
+                distance: h.map(|e| e.distance),
+            }
         })
         .collect();
-    let entries: Vec<Value> = plan
-        .marks
-        .iter()
-        .zip(&hits)
-        .map(|(m, h)| speed_mark_entry(&s, u, m, h.map(|e| e.time), h.map(|e| e.distance)))
-        .collect();
-    s.value("time_to_speed", Value::Array(entries));
-    let reached: Vec<bool> = hits.iter().map(Option::is_some).collect();
+    let reached: Vec<bool> = marks.iter().map(|m| m.time.is_some()).collect();
     let why = match v.top_speed(road) {
         Some(t) => format!("top speed {}", speed_text(t.speed, u)),
         None => "the best-gear acceleration is not positive on the way to it".into(),
     };
     let notes = mark_notes(&plan.marks, &reached, from, &why, u);
-    Ok(AccelReport {
-        report: report(v, u, s, table),
+    Ok(InverseResult {
+        vehicle: v.name.clone(),
+        from: plan.from.label,
+        gears,
+        rows,
+        marks,
         notes,
     })
 }
@@ -1018,6 +1182,7 @@ mod tests {
     use super::*;
     use crate::cli::{Cli, Command};
     use crate::model::fixtures::generic_car;
+    use crate::output::table::to_json;
     use clap::Parser;
 
     /// The plan of `vperf accel generic-car ARGS`, or the message of the
@@ -1120,12 +1285,13 @@ mod tests {
         p.run.to = Some(100.0 / 3.6);
         let out = build(&v, &road, &p, UnitSystem::Si).unwrap();
         let run = v.accelerate(&road, &p.run).unwrap();
-        let last = out.report.table.rows.last().unwrap();
-        assert_eq!(last, &row(run.end()));
+        assert_eq!(out.samples.last(), Some(run.end()));
         // Rows at k · 0.1 s, then the end: floor(t_end / 0.1) + 2 rows.
         let n = (run.duration() / DEFAULT_EVERY).floor() as usize + 2;
-        assert_eq!(out.report.table.rows.len(), n);
-        assert_eq!(out.report.summary["outcome"], "reached_speed");
+        assert_eq!(out.samples.len(), n);
+        let j = to_json(&out, UnitSystem::Si);
+        assert_eq!(j["summary"]["outcome"], "reached_speed");
+        assert_eq!(j["rows"].as_array().unwrap().len(), n);
         // 150 and 200 km/h lie beyond --to: one note each.
         assert_eq!(out.notes.len(), 2, "{:?}", out.notes);
         assert!(
@@ -1138,9 +1304,12 @@ mod tests {
         let v = generic_car();
         let road = Road::level(1.0).with_grade(0.6);
         let out = build(&v, &road, &Plan::new(UnitSystem::Si), UnitSystem::Si).unwrap();
-        assert!(out.report.table.rows.is_empty());
-        assert_eq!(out.report.summary["outcome"], "cannot_move_off");
-        assert!(out.report.summary["final_speed_kmh"].is_null());
+        assert!(out.samples.is_empty());
+        assert_eq!(out.ending, Ending::CannotMoveOff);
+        let j = to_json(&out, UnitSystem::Si);
+        assert_eq!(j["summary"]["outcome"], "cannot_move_off");
+        assert!(j["summary"]["final_speed_kmh"].is_null());
+        assert!(j["rows"].as_array().unwrap().is_empty());
         assert_eq!(out.notes.len(), 1);
     }
 

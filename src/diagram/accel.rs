@@ -1,51 +1,46 @@
-//! The acceleration diagrams (SPEC §3 `accel`): for a run, speed and gear
-//! against time; with `--curves`, the 1/a diagram, one curve per gear with
-//! the best-gear envelope, whose area up to a speed is the time to reach it
-//! (`t = ∫ dv / a`), shaded up to the mark; with `--split-sweep`, the time
-//! at the end mark against the front torque share, the fastest share marked.
+//! The acceleration diagrams (docs/diagrams.md, `accel`): for a run, speed
+//! and gear against time; with `--curves`, the 1/a diagram, one curve per
+//! gear with the best-gear envelope, whose area up to a speed is the time to
+//! reach it (`t = ∫ dv / a`), shaded up to the mark; with `--split-sweep`,
+//! the time at the end mark against the front torque share, the fastest
+//! share marked.
 
-use super::{
-    axis, column, max_y, min_y, points, summary_number, title, trimmed, unit, Conditions, ENVELOPE,
-};
+use super::{axis, display, max_y, min_y, title, trimmed, unit, Conditions, ENVELOPE};
+use crate::cmd::accel::{AccelResult, InverseResult, SpeedHit, SweepResult};
+use crate::model::run::RunSample;
 use crate::output::plot::{Chart, Colour, Figure, Marker, Series, Style};
-use crate::output::report::{Cell, Report};
-use crate::units::Quantity;
+use crate::units::{Quantity, UnitSystem};
 
-/// Rows of the time series as (time, speed, gear) in display units.
-fn run_rows(report: &Report) -> Vec<(f64, f64, usize)> {
-    let (Some(t), Some(v), Some(g)) = (
-        column(report, "time"),
-        column(report, "speed"),
-        column(report, "gear"),
-    ) else {
-        return Vec::new();
-    };
-    let u = report.units;
-    let num = |row: &[Cell], i: usize| match &row[i] {
-        Cell::Num(x) => report.table.columns[i].convert(*x, u),
-        Cell::Int(n) => *n as f64,
-        _ => f64::NAN,
-    };
-    report
-        .table
-        .rows
+/// Rows of the time series as (time, speed, gear from 1) in display units.
+fn run_rows<S: RunSample>(samples: &[S], u: UnitSystem) -> Vec<(f64, f64, usize)> {
+    samples
         .iter()
-        .filter_map(|r| {
-            let gear = match r[g] {
-                Cell::Int(n) if n > 0 => n as usize,
-                _ => return None,
-            };
-            Some((num(r, t), num(r, v), gear))
+        .map(|s| {
+            let b = s.base();
+            (
+                display(Quantity::Time, Some(b.time), u),
+                display(Quantity::Speed, Some(b.speed), u),
+                b.gear + 1,
+            )
         })
         .collect()
 }
 
-/// Speed and gear against time, stacked.
-pub fn figure(report: &Report, c: &Conditions) -> Figure {
-    let u = report.units;
-    let rows = run_rows(report);
+/// The speed marks reached, as (time, speed label) in display units.
+fn reached(marks: &[SpeedHit], u: UnitSystem) -> Vec<(f64, f64)> {
+    marks
+        .iter()
+        .filter_map(|m| Some((display(Quantity::Time, m.time, u), m.mark.label)))
+        .filter(|p| p.0.is_finite() && p.1.is_finite())
+        .collect()
+}
+
+/// Speed and gear against time, stacked, for a run of either tyre model.
+pub fn figure<S: RunSample>(r: &AccelResult<S>, c: &Conditions) -> Figure {
+    let u = c.units;
+    let rows = run_rows(&r.samples, u);
     let mut speed = Chart::new(
-        title("Full-throttle acceleration", &report.vehicle),
+        title("Full-throttle acceleration", &r.vehicle),
         axis("time", Quantity::Time, u),
         axis("speed", Quantity::Speed, u),
     );
@@ -68,24 +63,18 @@ pub fn figure(report: &Report, c: &Conditions) -> Figure {
         }
     }
     let su = unit(Quantity::Speed, u);
-    if let Some(marks) = report.summary["time_to_speed"].as_array() {
-        let key = Quantity::Speed.name("speed", u);
-        let reached: Vec<(f64, f64)> = marks
+    let reached = reached(&r.marks, u);
+    if !reached.is_empty() {
+        let label = reached
             .iter()
-            .filter_map(|m| Some((m["time_s"].as_f64()?, m[key.as_str()].as_f64()?)))
-            .collect();
-        if !reached.is_empty() {
-            let label = reached
-                .iter()
-                .map(|(t, v)| format!("{} {su} {} s", trimmed(*v, 0), trimmed(*t, 1)))
-                .collect::<Vec<_>>()
-                .join(", ");
-            speed.push(Series::new(
-                label,
-                reached,
-                Style::new(Colour::Rgb(0, 0, 0)).points(Marker::Circle),
-            ));
-        }
+            .map(|(t, v)| format!("{} {su} {} s", trimmed(*v, 0), trimmed(*t, 1)))
+            .collect::<Vec<_>>()
+            .join(", ");
+        speed.push(Series::new(
+            label,
+            reached,
+            Style::new(Colour::Rgb(0, 0, 0)).points(Marker::Circle),
+        ));
     }
     let mut gear = Chart::new(
         String::new(),
@@ -102,17 +91,33 @@ pub fn figure(report: &Report, c: &Conditions) -> Figure {
     Figure::stacked(vec![speed, gear])
 }
 
-/// The 1/a diagram of an `accel --curves` report, shaded under the
+/// A value of the table in display units; NaN (a gap) where it is not
+/// defined or not finite.
+fn finite(q: Quantity, x: Option<f64>, u: UnitSystem) -> f64 {
+    display(q, x.filter(|x| x.is_finite()), u)
+}
+
+/// The 1/a diagram of an `accel --curves` result, shaded under the
 /// envelope from the first row's speed up to `mark` (display units).
-pub fn curves_figure(report: &Report, mark: Option<f64>, c: &Conditions) -> Figure {
-    let u = report.units;
+pub fn curves_figure(r: &InverseResult, mark: Option<f64>, c: &Conditions) -> Figure {
+    let u = c.units;
     let mut chart = Chart::new(
-        title("1/a diagram", &report.vehicle),
+        title("1/a diagram", &r.vehicle),
         axis("speed", Quantity::Speed, u),
         axis("1/a", Quantity::InvAccel, u),
     );
     chart.subtitle = c.describe();
-    let envelope = points(report, "speed", "best_inv_accel");
+    let speed = |x: f64| display(Quantity::Speed, Some(x), u);
+    let envelope: Vec<(f64, f64)> = r
+        .rows
+        .iter()
+        .map(|row| {
+            (
+                speed(row.speed),
+                finite(Quantity::InvAccel, row.best_inverse, u),
+            )
+        })
+        .collect();
     let first = envelope.iter().find(|p| p.1.is_finite()).map(|p| p.0);
     // 1/a grows without bound towards top speed; show up to three times
     // its value at the mark (or at mid-range) so the area stays readable.
@@ -138,54 +143,76 @@ pub fn curves_figure(report: &Report, mark: Option<f64>, c: &Conditions) -> Figu
     }
     let mut name = "best gear".to_string();
     if let Some(to) = mark {
-        let key = Quantity::Speed.name("speed", u);
-        let t = report.summary["time_to_speed"]
-            .as_array()
-            .and_then(|ms| ms.iter().find(|m| m[key.as_str()].as_f64() == Some(to)))
-            .and_then(|m| m["time_s"].as_f64());
+        let t = r
+            .marks
+            .iter()
+            .find(|m| m.mark.label == to)
+            .and_then(|m| m.time);
         if let Some(t) = t {
             name = format!(
                 "best gear; shaded area = {} s to {} {}",
-                trimmed(t, 2),
+                trimmed(display(Quantity::Time, Some(t), u), 2),
                 trimmed(to, 0),
                 unit(Quantity::Speed, u)
             );
         }
     }
     chart.push(Series::new(name, envelope, fill));
-    for g in 1.. {
-        let base = format!("gear{g}_inv_accel");
-        let pts = points(report, "speed", &base);
-        if pts.is_empty() {
-            break;
+    if !r.rows.is_empty() {
+        for g in 0..r.gears {
+            let pts = r
+                .rows
+                .iter()
+                .map(|row| {
+                    (
+                        speed(row.speed),
+                        finite(Quantity::InvAccel, row.inverse[g], u),
+                    )
+                })
+                .collect();
+            chart.push(Series::new(
+                format!("gear {}", g + 1),
+                pts,
+                Style::gear(g + 1),
+            ));
         }
-        chart.push(Series::new(format!("gear {g}"), pts, Style::gear(g)));
     }
     Figure::single(chart)
 }
 
 /// The time at the end mark against the front torque share of an `accel
-/// --split-sweep` report, the fastest share marked. The time axis is fitted
+/// --split-sweep` result, the fastest share marked. The time axis is fitted
 /// to the times (not from 0): the differences between shares are a few
 /// percent.
-pub fn sweep_figure(report: &Report, c: &Conditions) -> Figure {
-    let u = report.units;
-    let mark = match report.summary["timed_at"].as_str() {
-        Some("distance") => summary_number(report, "distance", Quantity::Distance)
-            .map(|d| format!("{} {}", trimmed(d, 2), unit(Quantity::Distance, u))),
-        Some("speed") => report.summary[Quantity::Speed.name("to_speed", u)]
-            .as_f64()
+pub fn sweep_figure(r: &SweepResult, c: &Conditions) -> Figure {
+    let u = c.units;
+    let mark = match r.timed_at {
+        "distance" => r.distance.map(|d| {
+            format!(
+                "{} {}",
+                trimmed(display(Quantity::Distance, Some(d), u), 2),
+                unit(Quantity::Distance, u)
+            )
+        }),
+        "speed" => r
+            .keys
+            .to
+            .filter(|v| v.is_finite())
             .map(|v| format!("{} {}", trimmed(v, 2), unit(Quantity::Speed, u))),
         _ => None,
     };
     let what = mark.map_or("time".to_string(), |m| format!("time to {m}"));
     let mut chart = Chart::new(
-        title("Torque split sweep", &report.vehicle),
+        title("Torque split sweep", &r.vehicle),
         "front torque share (0 = RWD, 1 = FWD)".to_string(),
         axis(&what, Quantity::Time, u),
     );
     chart.subtitle = format!("{}, tyre-slip model", c.describe());
-    let pts = points(report, "front_torque_share", "time");
+    let pts: Vec<(f64, f64)> = r
+        .points
+        .iter()
+        .map(|p| (p.front_share, finite(Quantity::Time, p.time, u)))
+        .collect();
     if let (Some(lo), Some(hi)) = (min_y(&pts), max_y(&pts)) {
         let pad = (0.1 * (hi - lo)).max(0.05);
         chart.y_range = Some((lo - pad, hi + pad));
@@ -196,11 +223,11 @@ pub fn sweep_figure(report: &Report, c: &Conditions) -> Figure {
         pts,
         Style::gear(1).marker(Marker::Circle),
     ));
-    let best = (
-        report.summary["best_front_torque_share"].as_f64(),
-        summary_number(report, "best_time", Quantity::Time),
-    );
-    if let (Some(share), Some(t)) = best {
+    let best = r.best_point().and_then(|p| {
+        let t = p.time.filter(|t| t.is_finite())?;
+        Some((p.front_share, display(Quantity::Time, Some(t), u)))
+    });
+    if let Some((share, t)) = best {
         chart.push(Series::new(
             format!(
                 "fastest: front share {}, {} s",
@@ -216,20 +243,19 @@ pub fn sweep_figure(report: &Report, c: &Conditions) -> Figure {
     Figure::single(chart)
 }
 
-/// The speed mark the 1/a diagram shades to: 100 km/h (60 mph) when the
-/// summary has it reached, else the highest reached mark.
-pub fn default_mark(report: &Report) -> Option<f64> {
-    let u = report.units;
-    let key = Quantity::Speed.name("speed", u);
-    let reached: Vec<f64> = report.summary["time_to_speed"]
-        .as_array()?
+/// The speed mark the 1/a diagram shades to (display units): 100 km/h
+/// (60 mph) when it is reached, else the highest reached mark; the marks
+/// are in the display units `u`.
+pub fn default_mark(r: &InverseResult, u: UnitSystem) -> Option<f64> {
+    let reached: Vec<f64> = r
+        .marks
         .iter()
-        .filter(|m| m["time_s"].as_f64().is_some())
-        .filter_map(|m| m[key.as_str()].as_f64())
+        .filter(|m| m.time.is_some_and(f64::is_finite) && m.mark.label.is_finite())
+        .map(|m| m.mark.label)
         .collect();
     let preferred = match u {
-        crate::units::UnitSystem::Si => 100.0,
-        crate::units::UnitSystem::Us => 60.0,
+        UnitSystem::Si => 100.0,
+        UnitSystem::Us => 60.0,
     };
     if reached.contains(&preferred) {
         Some(preferred)
@@ -261,10 +287,8 @@ mod tests {
     fn run_figure_has_a_curve_per_gear_and_the_marks() {
         let v = generic_car();
         let plan = crate::cmd::accel::Plan::new(UnitSystem::Si);
-        let report = crate::cmd::accel::build(&v, &Road::level(1.0), &plan, UnitSystem::Si)
-            .unwrap()
-            .report;
-        let fig = figure(&report, &conditions());
+        let r = crate::cmd::accel::build(&v, &Road::level(1.0), &plan, UnitSystem::Si).unwrap();
+        let fig = figure(&r, &conditions());
         assert_eq!(fig.panels.len(), 2);
         let gears = fig.panels[0]
             .series
@@ -272,10 +296,7 @@ mod tests {
             .filter(|s| s.name.starts_with("gear "))
             .count();
         // The run reaches top speed in 4th (the overdrive 5th is never engaged).
-        assert_eq!(
-            gears,
-            report.summary["shifts"].as_array().unwrap().len() + 1
-        );
+        assert_eq!(gears, r.ending.finish().unwrap().shifts.len() + 1);
         assert_eq!(gears, 4);
         // 0–100 km/h in 13.5 s, as the summary says.
         assert!(
@@ -297,12 +318,10 @@ mod tests {
         let v = generic_car();
         let mut plan = crate::cmd::accel::Plan::new(UnitSystem::Si);
         plan.curves = true;
-        let report = crate::cmd::accel::curves(&v, &Road::level(1.0), &plan, UnitSystem::Si)
-            .unwrap()
-            .report;
-        let mark = default_mark(&report);
+        let r = crate::cmd::accel::curves(&v, &Road::level(1.0), &plan, UnitSystem::Si).unwrap();
+        let mark = default_mark(&r, UnitSystem::Si);
         assert_eq!(mark, Some(100.0));
-        let fig = curves_figure(&report, mark, &conditions());
+        let fig = curves_figure(&r, mark, &conditions());
         let env = &fig.panels[0].series[0];
         assert_eq!(env.style.fill.map(|f| f.1), Some(100.0));
         assert!(env.name.contains("13.52 s to 100 km/h"), "{}", env.name);
@@ -321,10 +340,8 @@ mod tests {
             scaled_to: None,
         };
         let road = tyre.road(&Road::level(1.0));
-        let report = crate::cmd::accel::sweep(&v, &road, &plan, &tyre, UnitSystem::Si)
-            .unwrap()
-            .report;
-        let fig = sweep_figure(&report, &conditions());
+        let r = crate::cmd::accel::sweep(&v, &road, &plan, &tyre, UnitSystem::Si).unwrap();
+        let fig = sweep_figure(&r, &conditions());
         let chart = &fig.panels[0];
         assert_eq!(chart.y_label, "time to 100 m (s)");
         assert_eq!(chart.series[0].points.len(), 3);
