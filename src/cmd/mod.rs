@@ -172,8 +172,7 @@ pub fn conditions(args: &RoadArgs, road: &Road, units_out: UnitSystem) -> Condit
 }
 
 /// Writes a command's result (a typed result as
-/// [`crate::output::table::Exported`], or accel's legacy
-/// [`crate::output::report::Report`]) as the output options ask: CSV or JSON to `-o` or
+/// [`crate::output::table::Exported`]) as the output options ask: CSV or JSON to `-o` or
 /// standard output, the diagram to `--plot`, and in batch mode
 /// `<stem>-<command>.csv`, `.json` and `.png` into `--out-dir`.
 ///

@@ -26,7 +26,6 @@ pub mod traction;
 pub mod tyre;
 
 use crate::output::plot::{Chart, Colour, Marker, Note, Series, Style};
-use crate::output::report::{Cell, Report};
 use crate::units::{Quantity, UnitSystem};
 
 /// Grey of the envelope drawn under the gear curves (the best gear at each
@@ -154,51 +153,6 @@ pub fn curve<R>(rows: &[R], x: impl Fn(&R) -> f64, y: impl Fn(&R) -> f64) -> Vec
 /// (a gap in a curve).
 pub fn display(q: Quantity, x: Option<f64>, u: UnitSystem) -> f64 {
     x.map_or(f64::NAN, |x| q.convert(x, u))
-}
-
-// LEGACY: the helpers below read a dynamic `Report` back by column and key
-// name. Only the accel diagram still uses them; they go when accel has a
-// typed result.
-
-/// The index of the column named `base` (legacy, accel only).
-pub fn column(report: &Report, base: &str) -> Option<usize> {
-    report.table.columns.iter().position(|c| c.base == base)
-}
-
-/// One cell as a number in its column's display unit; NaN where it is
-/// empty or text (a gap in the curve).
-fn cell_value(report: &Report, row: &[Cell], col: usize) -> f64 {
-    let column = &report.table.columns[col];
-    match row.get(col) {
-        Some(Cell::Num(x)) => column.convert(*x, report.units),
-        Some(Cell::Int(i)) => *i as f64,
-        _ => f64::NAN,
-    }
-}
-
-/// The points (x, y) of two columns, in display units, one per row; an
-/// empty cell gives a NaN point, which breaks the line.
-pub fn points_of(report: &Report, x: usize, y: usize) -> Vec<(f64, f64)> {
-    report
-        .table
-        .rows
-        .iter()
-        .map(|r| (cell_value(report, r, x), cell_value(report, r, y)))
-        .collect()
-}
-
-/// [`points_of`] by column names; empty when either column is missing.
-pub fn points(report: &Report, x: &str, y: &str) -> Vec<(f64, f64)> {
-    match (column(report, x), column(report, y)) {
-        (Some(x), Some(y)) => points_of(report, x, y),
-        _ => Vec::new(),
-    }
-}
-
-/// A summary number by its base name and quantity (the key carries the
-/// unit suffix of the report's units); `None` when absent or null.
-pub fn summary_number(report: &Report, base: &str, q: Quantity) -> Option<f64> {
-    report.summary[q.name(base, report.units)].as_f64()
 }
 
 /// Largest finite y of some points.

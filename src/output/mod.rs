@@ -1,7 +1,6 @@
 //! Writers of results: CSV and JSON of typed results ([`table`]), the
-//! summary builder and the legacy dynamic report ([`report`]), atomic file
-//! output ([`mod@write`]) and PNG diagrams ([`plot`]). Display units are in
-//! [`crate::units`].
+//! summary builder ([`report`]), atomic file output ([`mod@write`]) and PNG
+//! diagrams ([`plot`]). Display units are in [`crate::units`].
 
 pub mod plot;
 pub mod report;
