@@ -238,10 +238,12 @@ impl<D: Document> Output for Exported<'_, D> {
 /// rounds (the exact binary value, ties to even); `-0.000` is written
 /// `0.000` so that tiny negative noise does not change a golden file.
 pub fn push_fixed(buf: &mut String, x: f64, decimals: usize) {
-    let mut digits = [0u8; DIGITS];
+    let mut digits = [0u8; 2 * DIGITS];
     match fixed_fast(x, decimals, &mut digits) {
         // The digits are ASCII.
-        Some(start) => buf.push_str(std::str::from_utf8(&digits[start..]).unwrap_or_default()),
+        Some(start) => {
+            buf.push_str(std::str::from_utf8(&digits[start..DIGITS]).unwrap_or_default())
+        }
         None => push_fixed_std(buf, x, decimals),
     }
 }
@@ -257,29 +259,40 @@ fn push_fixed_std(buf: &mut String, x: f64, decimals: usize) {
     }
 }
 
-/// Powers of ten that are exact in `f64` and in `u64`, for the decimals of
+/// Powers of ten that are exact in `f64`, for the decimals of
 /// [`fixed_fast`].
-const POW10: [u64; 10] = [
-    1,
-    10,
-    100,
-    1_000,
-    10_000,
-    100_000,
-    1_000_000,
-    10_000_000,
-    100_000_000,
-    1_000_000_000,
-];
+const POW10: [f64; 10] = [1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9];
 
 /// Room for the text of [`fixed_fast`]: a sign, 16 digits (below 2^52) or
 /// 10 (a zero and 9 decimals), and the point.
 const DIGITS: usize = 24;
 
+/// The text of [`fixed_fast`] in its first half, ending at `DIGITS`; the
+/// second half lets a copy of `DIGITS` bytes from the text's start have a
+/// length known when compiling (no call to `memcpy` per cell).
+type Digits = [u8; 2 * DIGITS];
+
+/// The two-digit texts `00` to `99`, for writing digits in pairs.
+static PAIRS: [[u8; 2]; 100] = {
+    let mut t = [[0u8; 2]; 100];
+    let mut i = 0;
+    while i < 100 {
+        t[i] = [b'0' + (i / 10) as u8, b'0' + (i % 10) as u8];
+        i += 1;
+    }
+    t
+};
+
+/// Writes the two digits of `n < 100` at `out[i..i + 2]`.
+#[inline]
+fn pair(out: &mut Digits, i: usize, n: u64) {
+    out[i..i + 2].copy_from_slice(&PAIRS[n as usize % 100]);
+}
+
 /// [`push_fixed`] for the common case, without the general float formatter:
 /// `|x| 10^decimals` below 2^52 and at most 9 decimals. The text is written
-/// right-aligned into `out`, and the index of its first byte returned;
-/// `None` (nothing written) outside that case.
+/// to end just before `out[DIGITS]`, and the index of its first byte
+/// returned; `None` (nothing written) outside that case.
 ///
 /// `p = fl(|x| 10^d)` has a fraction `f = p − ⌊p⌋` that is exact and a
 /// multiple of the ulp of `p`, as 0.5 is (p < 2^52). So when `f ≠ 0.5` the
@@ -287,21 +300,23 @@ const DIGITS: usize = 24;
 /// (it is within half an ulp of `p`), and only `f = 0.5` needs the rounding
 /// error of the product, which `fma` gives exactly: `|x| 10^d − p`. Zero
 /// error is a true tie, rounded to even, as the standard formatter does.
-fn fixed_fast(x: f64, decimals: usize, out: &mut [u8; DIGITS]) -> Option<usize> {
+fn fixed_fast(x: f64, decimals: usize, out: &mut Digits) -> Option<usize> {
     const LIMIT: f64 = (1u64 << 52) as f64;
     let scale = *POW10.get(decimals)?;
     let a = x.abs();
-    let p = a * scale as f64;
+    let p = a * scale;
     // NaN, infinities and large values go to the standard formatter.
     if p.is_nan() || p >= LIMIT {
         return None;
     }
     // p ≥ 0 and below 2^52: the conversion truncates, which is the floor,
-    // and both it and the fraction are exact.
-    let mut m = p as u64;
-    let f = p - m as f64;
+    // and both it and the fraction are exact (through i64, whose
+    // conversions are single instructions on x86-64).
+    let floor = p as i64;
+    let f = p - floor as f64;
+    let mut m = floor as u64;
     let up = if f == 0.5 {
-        let err = a.mul_add(scale as f64, -p);
+        let err = a.mul_add(scale, -p);
         err > 0.0 || (err == 0.0 && m % 2 == 1)
     } else {
         f > 0.5
@@ -309,10 +324,18 @@ fn fixed_fast(x: f64, decimals: usize, out: &mut [u8; DIGITS]) -> Option<usize> 
     if up {
         m += 1;
     }
-    // From the last digit back; no sign when the value rounds to zero.
+    // From the last digit back, ending at `out[DIGITS]`; no sign when the
+    // value rounds to zero.
     let negative = m != 0 && x.is_sign_negative();
     let mut i = DIGITS;
-    for _ in 0..decimals {
+    let mut left = decimals;
+    while left >= 2 {
+        i -= 2;
+        pair(out, i, m % 100);
+        m /= 100;
+        left -= 2;
+    }
+    if left == 1 {
         i -= 1;
         out[i] = b'0' + (m % 10) as u8;
         m /= 10;
@@ -321,13 +344,17 @@ fn fixed_fast(x: f64, decimals: usize, out: &mut [u8; DIGITS]) -> Option<usize> 
         i -= 1;
         out[i] = b'.';
     }
-    loop {
+    while m >= 100 {
+        i -= 2;
+        pair(out, i, m % 100);
+        m /= 100;
+    }
+    if m >= 10 {
+        i -= 2;
+        pair(out, i, m);
+    } else {
         i -= 1;
-        out[i] = b'0' + (m % 10) as u8;
-        m /= 10;
-        if m == 0 {
-            break;
-        }
+        out[i] = b'0' + m as u8;
     }
     if negative {
         i -= 1;
@@ -339,14 +366,22 @@ fn fixed_fast(x: f64, decimals: usize, out: &mut [u8; DIGITS]) -> Option<usize> 
 /// Bytes gathered before they go to the output.
 const CSV_BUFFER: usize = 1 << 16;
 
+/// Room kept after [`CSV_BUFFER`] for a number's field (a comma and the
+/// text of [`fixed_fast`], copied whole).
+const CSV_SLACK: usize = 64;
+
 /// Writes CSV records cell by cell into one buffer, numbers formatted in
-/// place (no string per cell). The quoting is the `csv` crate's default
-/// (`QuoteStyle::Necessary`): a field with a comma, a quote, CR or LF is
-/// quoted, its quotes doubled, and a record of nothing at all (one empty
-/// field) is written `""`; records end in `\n`.
+/// place (no string per cell, no allocation per cell or record). The
+/// quoting is the `csv` crate's default (`QuoteStyle::Necessary`): a field
+/// with a comma, a quote, CR or LF is quoted, its quotes doubled, and a
+/// record of nothing at all (one empty field) is written `""`; records end
+/// in `\n`.
 pub(crate) struct CsvCells<W: Write> {
     out: W,
+    /// `buf[..len]` is what is gathered; the buffer never shrinks below
+    /// [`CSV_BUFFER`] + [`CSV_SLACK`].
     buf: Vec<u8>,
+    len: usize,
     /// Bytes of the current record so far.
     record: usize,
     /// Fields of the current record so far.
@@ -364,7 +399,8 @@ impl<W: Write> CsvCells<W> {
     ) -> io::Result<CsvCells<W>> {
         let mut w = CsvCells {
             out,
-            buf: Vec::with_capacity(CSV_BUFFER + 1024),
+            buf: vec![0; CSV_BUFFER + CSV_SLACK],
+            len: 0,
             record: 0,
             fields: 0,
             scratch: String::new(),
@@ -372,88 +408,136 @@ impl<W: Write> CsvCells<W> {
         };
         for c in columns {
             let name = c.name(units);
-            w.field(name.as_bytes());
+            w.field(name.as_bytes())?;
         }
         w.end_row()?;
         Ok(w)
     }
 
+    /// Writes out what is gathered, to make room.
+    fn spill(&mut self) -> io::Result<()> {
+        self.out.write_all(&self.buf[..self.len])?;
+        self.len = 0;
+        Ok(())
+    }
+
+    /// Appends `bytes`, spilling first where they do not fit.
+    fn put(&mut self, bytes: &[u8]) -> io::Result<()> {
+        if self.len + bytes.len() > self.buf.len() {
+            self.spill()?;
+            if bytes.len() > self.buf.len() {
+                return self.out.write_all(bytes);
+            }
+        }
+        self.buf[self.len..self.len + bytes.len()].copy_from_slice(bytes);
+        self.len += bytes.len();
+        Ok(())
+    }
+
     /// A field as it is, quoted where it needs it.
-    fn field(&mut self, bytes: &[u8]) {
-        let start = self.buf.len();
+    fn field(&mut self, bytes: &[u8]) -> io::Result<()> {
+        let mut n = bytes.len();
         if self.fields > 0 {
-            self.buf.push(b',');
+            self.put(b",")?;
+            n += 1;
         }
         if bytes
             .iter()
             .any(|&b| matches!(b, b',' | b'"' | b'\r' | b'\n'))
         {
-            self.buf.push(b'"');
-            for &b in bytes {
-                if b == b'"' {
-                    self.buf.push(b'"');
+            self.put(b"\"")?;
+            for part in bytes.split_inclusive(|&b| b == b'"') {
+                self.put(part)?;
+                if part.last() == Some(&b'"') {
+                    self.put(b"\"")?;
+                    n += 1;
                 }
-                self.buf.push(b);
             }
-            self.buf.push(b'"');
+            self.put(b"\"")?;
+            n += 2;
         } else {
-            self.buf.extend_from_slice(bytes);
+            self.put(bytes)?;
         }
         self.fields += 1;
-        self.record += self.buf.len() - start;
+        self.record += n;
+        Ok(())
+    }
+
+    /// The field `digits[start..DIGITS]` (never quoted: digits, a point
+    /// and a sign), copied as `DIGITS` bytes into the room kept after the
+    /// buffer.
+    fn number_field(&mut self, digits: &Digits, start: usize) -> io::Result<()> {
+        if self.len + 1 + DIGITS > self.buf.len() {
+            self.spill()?;
+        }
+        let mut at = self.len;
+        if self.fields > 0 {
+            self.buf[at] = b',';
+            at += 1;
+        }
+        let start = start.min(DIGITS);
+        self.buf[at..at + DIGITS].copy_from_slice(&digits[start..start + DIGITS]);
+        let n = at + (DIGITS - start) - self.len;
+        self.len += n;
+        self.fields += 1;
+        self.record += n;
+        Ok(())
     }
 
     /// One cell of column `col`.
     pub(crate) fn cell(&mut self, col: &Column, v: Val<'_>) -> io::Result<()> {
+        let mut digits = [0u8; 2 * DIGITS];
         match v {
             // Never "NaN" or "inf" in a table: not defined is empty.
             Val::Num(x) if x.is_finite() => {
                 let x = col.convert(x, self.units);
-                let mut digits = [0u8; DIGITS];
                 match fixed_fast(x, col.decimals, &mut digits) {
-                    // Digits, a point and a sign: never quoted.
-                    Some(i) => self.field(&digits[i..]),
+                    Some(start) => self.number_field(&digits, start),
                     None => {
                         let mut s = std::mem::take(&mut self.scratch);
                         s.clear();
                         push_fixed_std(&mut s, x, col.decimals);
-                        self.field(s.as_bytes());
+                        let r = self.field(s.as_bytes());
                         self.scratch = s;
+                        r
                     }
                 }
             }
             Val::Num(_) | Val::Empty => self.field(b""),
+            // Exact as a float below 2^52, and written without decimals.
+            Val::Int(i) if i.unsigned_abs() < 1 << 52 => {
+                let start = fixed_fast(i as f64, 0, &mut digits).unwrap_or(DIGITS);
+                self.number_field(&digits, start)
+            }
             Val::Int(i) => {
                 let mut s = std::mem::take(&mut self.scratch);
                 s.clear();
                 let _ = write!(s, "{i}");
-                self.field(s.as_bytes());
+                let r = self.field(s.as_bytes());
                 self.scratch = s;
+                r
             }
             Val::Text(s) => self.field(s.as_bytes()),
         }
-        Ok(())
     }
 
     /// Ends the record.
     pub(crate) fn end_row(&mut self) -> io::Result<()> {
         if self.record == 0 {
-            self.buf.extend_from_slice(b"\"\"");
+            self.put(b"\"\"")?;
         }
-        self.buf.push(b'\n');
+        self.put(b"\n")?;
         self.record = 0;
         self.fields = 0;
-        if self.buf.len() >= CSV_BUFFER {
-            self.out.write_all(&self.buf)?;
-            self.buf.clear();
+        if self.len >= CSV_BUFFER {
+            self.spill()?;
         }
         Ok(())
     }
 
     /// Writes what is buffered and flushes the output.
     pub(crate) fn flush(&mut self) -> io::Result<()> {
-        self.out.write_all(&self.buf)?;
-        self.buf.clear();
+        self.spill()?;
         self.out.flush()
     }
 }
