@@ -582,8 +582,13 @@ pub fn write_json<D: Document + ?Sized>(
             units,
         },
     };
-    serde_json::to_writer_pretty(&mut out, &doc)?;
-    out.write_all(b"\n")?;
+    // serde_json writes a token at a time: gather them here, where the
+    // writer's type is known, not through the caller's `dyn Write`.
+    let mut buf = io::BufWriter::with_capacity(CSV_BUFFER, &mut out);
+    serde_json::to_writer_pretty(&mut buf, &doc)?;
+    buf.write_all(b"\n")?;
+    buf.flush()?;
+    drop(buf);
     out.flush()
 }
 
@@ -989,6 +994,81 @@ mod tests {
             let c = cmd::tyre::curve_report("x", &curves, 0.1).unwrap();
             assert_eq!(agrees(&c, u), 1 + curves.len());
         }
+    }
+
+    #[test]
+    fn every_accel_mode_s_header_cells_and_json_keys_agree() {
+        use crate::cmd::accel::{self, Plan, TyreCurve};
+        use crate::model::fixtures::generic_car;
+        use crate::model::Road;
+        let v = generic_car();
+        let dry = crate::model::surface::surface("dry").unwrap();
+        let tyre = TyreCurve {
+            mf: dry.mf,
+            source: "dry",
+            scaled_to: None,
+        };
+        let road = tyre.road(&Road::level(1.0));
+        for u in [UnitSystem::Si, UnitSystem::Us] {
+            let mut plan = Plan::new(u);
+            plan.run.to = Some(30.0);
+            // time, speed, distance, gear, engine, accel, traction, resistance.
+            let r = accel::build(&v, &road, &plan, u).unwrap();
+            assert!(r.samples.len() > 100);
+            assert_eq!(agrees(&r, u), 8);
+            // The same 8, then slip, F_x and F_z per axle and wheel speeds.
+            plan.run.to = None;
+            plan.run.distance_limit = Some(60.0);
+            let r = accel::build_slip(&v, &road, &plan, &tyre, u).unwrap();
+            assert!(r.samples.len() > 10);
+            assert_eq!(agrees(&r, u), 8 + 8);
+            // share, time, speed: one row a share.
+            plan.sweep = Some(vec![0.0, 0.5, 1.0]);
+            let r = accel::sweep(&v, &road, &plan, &tyre, u).unwrap();
+            assert_eq!(agrees(&r, u), 3);
+            assert_eq!(r.points.len(), 3);
+            // speed, 5 gears' a and 1/a, best gear, a and 1/a.
+            let mut plan = Plan::new(u);
+            plan.curves = true;
+            let r = accel::curves(&v, &road, &plan, u).unwrap();
+            assert!(r.rows.len() > 100);
+            assert_eq!(agrees(&r, u), 1 + 2 * 5 + 3);
+        }
+    }
+
+    #[test]
+    fn csv_spills_long_records_and_long_fields_like_the_csv_crate() {
+        // A record longer than the buffer (numbers, integers and a text
+        // field longer than the buffer itself) written through CsvCells
+        // and, cell by cell in the same text, through the csv crate.
+        let num = Column::plain("x", 3);
+        let long = "ab,\"c".repeat(CSV_BUFFER / 2);
+        let mut ours = Vec::new();
+        let mut w = CsvCells::new(&mut ours, [&num], UnitSystem::Si).unwrap();
+        let mut theirs = csv::WriterBuilder::new()
+            .flexible(true)
+            .from_writer(Vec::new());
+        theirs.write_record(["x"]).unwrap();
+        for row in 0..3 {
+            let mut cells = Vec::new();
+            for k in 0..6000 {
+                let x = (k as f64 - 3000.5) * 1.37 + row as f64;
+                w.cell(&num, Val::Num(x)).unwrap();
+                cells.push(reference(x, 3));
+                w.cell(&num, Val::Int(k - 10)).unwrap();
+                cells.push((k - 10).to_string());
+            }
+            w.cell(&num, Val::Int(i64::MIN)).unwrap();
+            cells.push(i64::MIN.to_string());
+            w.cell(&num, Val::Text(&long)).unwrap();
+            cells.push(long.clone());
+            w.end_row().unwrap();
+            theirs.write_record(&cells).unwrap();
+        }
+        w.flush().unwrap();
+        drop(w);
+        assert!(ours.len() > 4 * CSV_BUFFER);
+        assert_eq!(ours, theirs.into_inner().unwrap());
     }
 
     #[test]
