@@ -33,7 +33,7 @@
 
 use super::report::Summary;
 use crate::units::{Quantity, UnitSystem};
-use serde::ser::{Serialize, SerializeMap, SerializeSeq, Serializer};
+use serde::ser::{Serialize, SerializeMap, Serializer};
 use std::fmt::Write as _;
 use std::io::{self, Write};
 
@@ -557,39 +557,98 @@ pub fn write_csv<T: Tabular + ?Sized>(t: &T, units: UnitSystem, out: impl Write)
 
 /// The JSON document: `vehicle`, `command`, `units`, `summary` and `rows`
 /// (one object per row, keyed by column name), full-precision numbers,
-/// serialised straight from the rows.
+/// written straight from the rows.
+///
+/// The head is serialised by serde_json's pretty printer with an empty
+/// `rows`; the rows are written here in the same layout (the key texts
+/// made once, each value by serde_json's own number and string writers),
+/// so a row costs no serializer state and no key escaping per cell.
 pub fn write_json<D: Document + ?Sized>(
     d: &D,
     units: UnitSystem,
     mut out: impl Write,
 ) -> io::Result<()> {
-    let cols = d.columns();
-    let names: Vec<String> = cols.iter().map(|c| c.spec.name(units)).collect();
     let mut summary = Summary::new(units);
     d.summary(&mut summary);
     let summary = summary.into_value();
-    let doc = JsonDocument {
-        head: JsonHead {
-            vehicle: d.vehicle(),
-            command: d.command(),
-            units,
-            summary: &summary,
-        },
-        rows: JsonRows {
-            rows: d.rows(),
-            cols: &cols,
-            names: &names,
-            units,
-        },
+    let head = JsonHead {
+        vehicle: d.vehicle(),
+        command: d.command(),
+        units,
+        summary: &summary,
     };
-    // serde_json writes a token at a time: gather them here, where the
-    // writer's type is known, not through the caller's `dyn Write`.
-    let mut buf = io::BufWriter::with_capacity(CSV_BUFFER, &mut out);
-    serde_json::to_writer_pretty(&mut buf, &doc)?;
-    buf.write_all(b"\n")?;
-    buf.flush()?;
-    drop(buf);
+    let mut text = serde_json::to_vec_pretty(&head)?;
+    // Gather the small writes here, where the writer's type is known, not
+    // through the caller's `dyn Write`.
+    let mut w = io::BufWriter::with_capacity(CSV_BUFFER, &mut out);
+    let rows = d.rows();
+    // The head ends `"rows": []` and the closing `\n}`.
+    const EMPTY_END: &[u8] = b"[]\n}";
+    debug_assert!(text.ends_with(EMPTY_END));
+    if rows.is_empty() || !text.ends_with(EMPTY_END) {
+        w.write_all(&text)?;
+    } else {
+        text.truncate(text.len() - EMPTY_END.len() + 1);
+        w.write_all(&text)?;
+        write_json_rows(&mut w, rows, &d.columns(), units)?;
+        w.write_all(b"\n  ]\n}")?;
+    }
+    w.write_all(b"\n")?;
+    w.flush()?;
+    drop(w);
     out.flush()
+}
+
+/// The elements of the `rows` array as serde_json's pretty printer lays
+/// them out at depth 2: `\n    {\n      "key": value,\n …\n    }`, comma
+/// separated, `{}` for a row without columns.
+fn write_json_rows<R, W: Write>(
+    w: &mut W,
+    rows: &[R],
+    cols: &[Col<'_, R>],
+    units: UnitSystem,
+) -> io::Result<()> {
+    // `\n      "name": ` (the first) and `,\n      "name": ` (the others).
+    let keys = cols
+        .iter()
+        .enumerate()
+        .map(|(j, c)| {
+            let mut k = Vec::from(if j == 0 { &b"\n"[..] } else { b",\n" });
+            k.extend_from_slice(b"      ");
+            serde_json::to_writer(&mut k, &c.spec.name(units))?;
+            k.extend_from_slice(b": ");
+            Ok(k)
+        })
+        .collect::<io::Result<Vec<Vec<u8>>>>()?;
+    for (i, row) in rows.iter().enumerate() {
+        w.write_all(if i == 0 { b"\n    {" } else { b",\n    {" })?;
+        for (c, key) in cols.iter().zip(&keys) {
+            w.write_all(key)?;
+            json_value(w, &c.spec, c.get(row), units)?;
+        }
+        w.write_all(if cols.is_empty() { b"}" } else { b"\n    }" })?;
+    }
+    Ok(())
+}
+
+/// One cell of a JSON row: a number in display units (null if not
+/// finite), an integer, a text or null.
+fn json_value<W: Write>(w: &mut W, col: &Column, v: Val<'_>, units: UnitSystem) -> io::Result<()> {
+    match v {
+        // A value that cannot be written as a JSON number is null.
+        Val::Num(x) => {
+            let x = col.convert(x, units);
+            if x.is_finite() {
+                serde_json::to_writer(w, &x)?;
+            } else {
+                w.write_all(b"null")?;
+            }
+        }
+        Val::Int(i) => serde_json::to_writer(w, &i)?,
+        Val::Text(t) => serde_json::to_writer(w, t)?,
+        Val::Empty => w.write_all(b"null")?,
+    }
+    Ok(())
 }
 
 /// [`write_json`] as a value (for tests and callers that inspect it).
@@ -601,87 +660,24 @@ pub fn to_json<D: Document + ?Sized>(d: &D, units: UnitSystem) -> serde_json::Va
         .unwrap_or(serde_json::Value::Null)
 }
 
-/// The document's keys before its rows.
-pub(crate) struct JsonHead<'a> {
-    pub vehicle: &'a str,
-    pub command: &'a str,
-    pub units: UnitSystem,
-    pub summary: &'a serde_json::Value,
+/// The document's keys before its rows, and `rows` empty: the rows are
+/// written after it by [`write_json_rows`].
+struct JsonHead<'a> {
+    vehicle: &'a str,
+    command: &'a str,
+    units: UnitSystem,
+    summary: &'a serde_json::Value,
 }
 
-struct JsonDocument<'a, R> {
-    head: JsonHead<'a>,
-    rows: JsonRows<'a, R>,
-}
-
-impl<R> Serialize for JsonDocument<'_, R> {
+impl Serialize for JsonHead<'_> {
     fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
         let mut m = s.serialize_map(Some(5))?;
-        self.head.entries(&mut m)?;
-        m.serialize_entry("rows", &self.rows)?;
-        m.end()
-    }
-}
-
-impl JsonHead<'_> {
-    pub(crate) fn entries<M: SerializeMap>(&self, m: &mut M) -> Result<(), M::Error> {
         m.serialize_entry("vehicle", self.vehicle)?;
         m.serialize_entry("command", self.command)?;
         m.serialize_entry("units", self.units.name())?;
-        m.serialize_entry("summary", self.summary)
-    }
-}
-
-struct JsonRows<'a, R> {
-    rows: &'a [R],
-    cols: &'a [Col<'a, R>],
-    names: &'a [String],
-    units: UnitSystem,
-}
-
-impl<R> Serialize for JsonRows<'_, R> {
-    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        let mut seq = s.serialize_seq(Some(self.rows.len()))?;
-        for row in self.rows {
-            seq.serialize_element(&JsonRow { t: self, row })?;
-        }
-        seq.end()
-    }
-}
-
-struct JsonRow<'a, R> {
-    t: &'a JsonRows<'a, R>,
-    row: &'a R,
-}
-
-impl<R> Serialize for JsonRow<'_, R> {
-    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        let t = self.t;
-        let mut m = s.serialize_map(Some(t.cols.len()))?;
-        for (c, name) in t.cols.iter().zip(t.names) {
-            json_entry(&mut m, name, &c.spec, c.get(self.row), t.units)?;
-        }
+        m.serialize_entry("summary", self.summary)?;
+        m.serialize_entry("rows", &[(); 0])?;
         m.end()
-    }
-}
-
-/// One cell of a JSON row: a number in display units (null if not
-/// finite), an integer, a text or null.
-pub(crate) fn json_entry<M: SerializeMap>(
-    m: &mut M,
-    name: &str,
-    col: &Column,
-    v: Val<'_>,
-    units: UnitSystem,
-) -> Result<(), M::Error> {
-    match v {
-        // A value that cannot be written as a JSON number is null.
-        Val::Num(x) => {
-            m.serialize_entry(name, &Some(col.convert(x, units)).filter(|v| v.is_finite()))
-        }
-        Val::Int(i) => m.serialize_entry(name, &i),
-        Val::Text(t) => m.serialize_entry(name, t),
-        Val::Empty => m.serialize_entry(name, &None::<f64>),
     }
 }
 
