@@ -300,6 +300,7 @@ fn pair(out: &mut Digits, i: usize, n: u64) {
 /// (it is within half an ulp of `p`), and only `f = 0.5` needs the rounding
 /// error of the product, which `fma` gives exactly: `|x| 10^d − p`. Zero
 /// error is a true tie, rounded to even, as the standard formatter does.
+#[inline(always)]
 fn fixed_fast(x: f64, decimals: usize, out: &mut Digits) -> Option<usize> {
     const LIMIT: f64 = (1u64 << 52) as f64;
     let scale = *POW10.get(decimals)?;
@@ -466,6 +467,7 @@ impl<W: Write> CsvCells<W> {
     /// The field `digits[start..DIGITS]` (never quoted: digits, a point
     /// and a sign), copied as `DIGITS` bytes into the room kept after the
     /// buffer.
+    #[inline(always)]
     fn number_field(&mut self, digits: &Digits, start: usize) -> io::Result<()> {
         if self.len + 1 + DIGITS > self.buf.len() {
             self.spill()?;
@@ -485,6 +487,7 @@ impl<W: Write> CsvCells<W> {
     }
 
     /// One cell of column `col`.
+    #[inline(always)]
     pub(crate) fn cell(&mut self, col: &Column, v: Val<'_>) -> io::Result<()> {
         let mut digits = [0u8; 2 * DIGITS];
         match v {
