@@ -66,3 +66,18 @@ fn accel_report(b: Bencher) {
     let plan = vperf::cmd::accel::Plan::new(UnitSystem::Si);
     b.bench(|| vperf::cmd::accel::build(black_box(&v), &road, &plan, UnitSystem::Si));
 }
+
+/// The accel time series written as CSV and as JSON (the exporters alone,
+/// to a sink).
+#[divan::bench(args = ["csv", "json"])]
+fn accel_output(b: Bencher, format: &str) {
+    let v = generic_car();
+    let road = Road::level(1.0);
+    let plan = vperf::cmd::accel::Plan::new(UnitSystem::Si);
+    let result = vperf::cmd::accel::build(&v, &road, &plan, UnitSystem::Si).unwrap();
+    let u = UnitSystem::Si;
+    b.bench(|| match format {
+        "csv" => vperf::output::table::write_csv(black_box(&result), u, std::io::sink()),
+        _ => vperf::output::table::write_json(black_box(&result), u, std::io::sink()),
+    });
+}

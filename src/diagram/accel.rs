@@ -30,7 +30,7 @@ fn run_rows<S: RunSample>(samples: &[S], u: UnitSystem) -> Vec<(f64, f64, usize)
 fn reached(marks: &[SpeedHit], u: UnitSystem) -> Vec<(f64, f64)> {
     marks
         .iter()
-        .filter_map(|m| Some((display(Quantity::Time, m.time, u), m.mark.label)))
+        .map(|m| (display(Quantity::Time, m.time, u), m.mark.label))
         .filter(|p| p.0.is_finite() && p.1.is_finite())
         .collect()
 }
