@@ -908,36 +908,18 @@ fn with_split(v: &Vehicle, split: Option<f64>) -> Cow<'_, Vehicle> {
     Cow::Owned(v)
 }
 
-/// The hits of the speed marks of a plan: `hit` of each mark, `None`
-/// without a run.
-fn speed_hits(plan: &Plan, hits: Option<Vec<SpeedMark>>) -> Vec<SpeedHit> {
-    plan.marks
+/// Each mark with its hit (`None` for every mark without a run), made
+/// into one entry by `entry`.
+fn with_hits<H: Copy, E>(
+    marks: &[Mark],
+    hits: Option<Vec<H>>,
+    entry: impl Fn(Mark, Option<H>) -> E,
+) -> Vec<E> {
+    let hit = |i: usize| hits.as_ref().map(|h| h[i]);
+    marks
         .iter()
         .enumerate()
-        .map(|(i, &mark)| {
-            let h = hits.as_ref().map(|h| h[i]);
-            SpeedHit {
-                mark,
-                time: h.and_then(|h| h.time),
-                distance: h.and_then(|h| h.distance),
-            }
-        })
-        .collect()
-}
-
-/// The hits of the distance marks of a plan, `None` without a run.
-fn distance_hits(plan: &Plan, hits: Option<Vec<DistanceMark>>) -> Vec<DistanceHit> {
-    plan.distances
-        .iter()
-        .enumerate()
-        .map(|(i, &mark)| {
-            let h = hits.as_ref().map(|h| h[i]);
-            DistanceHit {
-                mark,
-                time: h.and_then(|h| h.time),
-                speed: h.and_then(|h| h.speed),
-            }
-        })
+        .map(|(i, &m)| entry(m, hit(i)))
         .collect()
 }
 
@@ -977,7 +959,11 @@ fn time_series<S: RunSample, M: Dynamics<Sample = S>>(
             )
         }
     };
-    let marks = speed_hits(plan, speed);
+    let marks = with_hits(&plan.marks, speed, |mark, h: Option<SpeedMark>| SpeedHit {
+        mark,
+        time: h.and_then(|h| h.time),
+        distance: h.and_then(|h| h.distance),
+    });
     if let Some(f) = ending.finish() {
         let why = ending_text(f.outcome, &f.end, v, road, u);
         let reached: Vec<bool> = marks.iter().map(|m| m.time.is_some()).collect();
@@ -998,7 +984,15 @@ fn time_series<S: RunSample, M: Dynamics<Sample = S>>(
         front_share: plan.split.or(v.transmission.drive.front_share()),
         samples,
         marks,
-        distance_marks: distance_hits(plan, distance),
+        distance_marks: with_hits(
+            &plan.distances,
+            distance,
+            |mark, h: Option<DistanceMark>| DistanceHit {
+                mark,
+                time: h.and_then(|h| h.time),
+                speed: h.and_then(|h| h.speed),
+            },
+        ),
         ending,
         tyre: None,
         notes,
