@@ -237,7 +237,8 @@ impl<D: Document> Output for Exported<'_, D> {
 /// Appends `x` with `decimals` decimals to `buf`, exactly as `format!("{x:.decimals$}")`
 /// rounds (the exact binary value, ties to even); `-0.000` is written
 /// `0.000` so that tiny negative noise does not change a golden file.
-pub fn push_fixed(buf: &mut String, x: f64, decimals: usize) {
+#[cfg(test)]
+fn push_fixed(buf: &mut String, x: f64, decimals: usize) {
     let mut digits = [0u8; 2 * DIGITS];
     match fixed_fast(x, decimals, &mut digits) {
         // The digits are ASCII.
@@ -654,8 +655,9 @@ fn json_value<W: Write>(w: &mut W, col: &Column, v: Val<'_>, units: UnitSystem) 
     Ok(())
 }
 
-/// [`write_json`] as a value (for tests and callers that inspect it).
-pub fn to_json<D: Document + ?Sized>(d: &D, units: UnitSystem) -> serde_json::Value {
+/// [`write_json`] as a value (for tests that inspect it).
+#[cfg(test)]
+pub(crate) fn to_json<D: Document + ?Sized>(d: &D, units: UnitSystem) -> serde_json::Value {
     let mut out = Vec::new();
     write_json(d, units, &mut out)
         .ok()
