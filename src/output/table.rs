@@ -234,9 +234,8 @@ impl<D: Document> Output for Exported<'_, D> {
     }
 }
 
-/// Appends `x` with `decimals` decimals to `buf`, exactly as `format!("{x:.decimals$}")`
-/// rounds (the exact binary value, ties to even); `-0.000` is written
-/// `0.000` so that tiny negative noise does not change a golden file.
+/// Appends the text of [`push_fixed_std`] to `buf`, by [`fixed_fast`] where
+/// it can: the path of a CSV number, for the tests.
 #[cfg(test)]
 fn push_fixed(buf: &mut String, x: f64, decimals: usize) {
     let mut digits = [0u8; 2 * DIGITS];
@@ -249,7 +248,10 @@ fn push_fixed(buf: &mut String, x: f64, decimals: usize) {
     }
 }
 
-/// [`push_fixed`] by the standard formatter.
+/// Appends `x` with `decimals` decimals by the standard formatter
+/// (`format!("{x:.decimals$}")`: the exact binary value rounded, ties to
+/// even), `-0.000` written `0.000` so that tiny negative noise does not
+/// change a golden file.
 fn push_fixed_std(buf: &mut String, x: f64, decimals: usize) {
     let start = buf.len();
     // Writing to a String cannot fail.
@@ -290,8 +292,8 @@ fn pair(out: &mut Digits, i: usize, n: u64) {
     out[i..i + 2].copy_from_slice(&PAIRS[n as usize % 100]);
 }
 
-/// [`push_fixed`] for the common case, without the general float formatter:
-/// `|x| 10^decimals` below 2^52 and at most 9 decimals. The text is written
+/// The text of [`push_fixed_std`] for the common case, without the general
+/// float formatter: `|x| 10^decimals` below 2^52 and at most 9 decimals. The text is written
 /// to end just before `out[DIGITS]`, and the index of its first byte
 /// returned; `None` (nothing written) outside that case.
 ///
