@@ -26,6 +26,13 @@
 //! move off on a steep grade, or starts at or above its top speed) is a
 //! valid question whose answer is "it cannot": exit 0, no rows, null times,
 //! the reason as a note on stderr (docs/model.md, Acceleration).
+//!
+//! Each mode returns a typed result in SI that declares its columns once
+//! ([`crate::output::table`]): [`AccelResult`] (the time series, generic
+//! over the model's sample; [`SlipResult`] for the tyre-slip model, whose
+//! rows lift the quasi-static columns and append the slip ones),
+//! [`SweepResult`] and [`InverseResult`] (the 1/a table). The diagrams
+//! ([`crate::diagram::accel`]) read the same fields.
 
 use super::{emit, load_vehicle, road, speed_grid};
 use crate::cli::values::{List, Measure, SurfaceName};
@@ -186,14 +193,27 @@ pub struct TyreCurve {
     pub source: &'static str,
     /// `--mu`: the peak the curve was scaled to.
     pub scaled_to: Option<f64>,
+    /// The curve's peak `(slip, mu)`, found once ([`MagicFormula::peak`]
+    /// searches a fine grid).
+    pub peak: (f64, f64),
 }
 
 impl TyreCurve {
+    /// The curve `mf` from `source`, scaled to `scaled_to` (`--mu`).
+    pub fn new(mf: MagicFormula, source: &'static str, scaled_to: Option<f64>) -> TyreCurve {
+        TyreCurve {
+            mf,
+            source,
+            scaled_to,
+            peak: mf.peak(),
+        }
+    }
+
     /// `road` with `mu` the curve's peak: the slip model's quasi-static
     /// rules (start check, optimal shifts) read the adhesion from `road.mu`.
     pub fn road(&self, road: &Road) -> Road {
         Road {
-            mu: self.mf.peak().1,
+            mu: self.peak.1,
             ..*road
         }
     }
@@ -213,11 +233,7 @@ pub fn tyre_curve(v: &Vehicle, args: &RoadArgs) -> Result<TyreCurve> {
         }
     };
     let Some(mu) = args.mu else {
-        return Ok(TyreCurve {
-            mf,
-            source,
-            scaled_to: None,
-        });
+        return Ok(TyreCurve::new(mf, source, None));
     };
     let peak = mf.peak().1;
     if !(peak.is_finite() && peak > 0.0) {
@@ -225,14 +241,11 @@ pub fn tyre_curve(v: &Vehicle, args: &RoadArgs) -> Result<TyreCurve> {
             "--mu: the {source} tyre curve has no positive peak to scale to {mu}; check its Magic Formula"
         );
     }
-    Ok(TyreCurve {
-        mf: MagicFormula {
-            d: mf.d * mu / peak,
-            ..mf
-        },
-        source,
-        scaled_to: Some(mu),
-    })
+    let scaled = MagicFormula {
+        d: mf.d * mu / peak,
+        ..mf
+    };
+    Ok(TyreCurve::new(scaled, source, Some(mu)))
 }
 
 /// The summary keys that say which run was made.
@@ -1031,7 +1044,7 @@ fn slip_options(plan: &Plan, tyre: &TyreCurve) -> SlipOptions {
 
 /// The summary's description of the tyre curve.
 fn tyre_value(tyre: &TyreCurve) -> Value {
-    let (kp, mp) = tyre.mf.peak();
+    let (kp, mp) = tyre.peak;
     json!({
         "source": tyre.source,
         "B": tyre.mf.b,

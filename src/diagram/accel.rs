@@ -334,11 +334,7 @@ mod tests {
         plan.run.distance_limit = Some(100.0);
         plan.sweep = Some(vec![0.0, 0.5, 1.0]);
         let dry = crate::model::surface::surface("dry").unwrap();
-        let tyre = crate::cmd::accel::TyreCurve {
-            mf: dry.mf,
-            source: "dry",
-            scaled_to: None,
-        };
+        let tyre = crate::cmd::accel::TyreCurve::new(dry.mf, "dry", None);
         let road = tyre.road(&Road::level(1.0));
         let r = crate::cmd::accel::sweep(&v, &road, &plan, &tyre, UnitSystem::Si).unwrap();
         let fig = sweep_figure(&r, &conditions());

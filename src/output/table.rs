@@ -1006,11 +1006,7 @@ mod tests {
         use crate::model::Road;
         let v = generic_car();
         let dry = crate::model::surface::surface("dry").unwrap();
-        let tyre = TyreCurve {
-            mf: dry.mf,
-            source: "dry",
-            scaled_to: None,
-        };
+        let tyre = TyreCurve::new(dry.mf, "dry", None);
         let road = tyre.road(&Road::level(1.0));
         for u in [UnitSystem::Si, UnitSystem::Us] {
             let mut plan = Plan::new(u);
