@@ -284,6 +284,60 @@ mod tests {
     }
 
     #[test]
+    fn us_figures_show_what_the_json_says() {
+        // The diagrams convert the SI result themselves: their points and
+        // labels must be the exported numbers (mph, s, s²/ft).
+        let v = generic_car();
+        let u = UnitSystem::Us;
+        let c = Conditions {
+            units: u,
+            ..conditions()
+        };
+        let plan = crate::cmd::accel::Plan::new(u);
+        let r = crate::cmd::accel::build(&v, &Road::level(1.0), &plan, u).unwrap();
+        let j = crate::output::table::to_json(&r, u);
+        let fig = figure(&r, &c);
+        let marks = fig.panels[0].series.last().unwrap();
+        let m60 = &j["summary"]["time_to_speed"][1];
+        assert_eq!(m60["speed_mph"], 60.0);
+        let t60 = m60["time_s"].as_f64().unwrap();
+        // (serde_json reads numbers back to within an ulp or so.)
+        let near = |a: f64, b: f64| (a - b).abs() <= 1e-12 * b.abs().max(1.0);
+        assert!(
+            marks.points.iter().any(|p| near(p.0, t60) && p.1 == 60.0),
+            "{:?}",
+            marks.points
+        );
+        assert!(marks
+            .name
+            .contains(&format!("60 mph {} s", trimmed(t60, 1))));
+        // The last row of the time series is the end of the run in mph.
+        let rows = j["rows"].as_array().unwrap();
+        let end = rows.last().unwrap();
+        let last_gear = fig.panels[0]
+            .series
+            .iter()
+            .filter(|s| s.name.starts_with("gear "))
+            .last()
+            .unwrap();
+        let p = *last_gear.points.last().unwrap();
+        assert!(near(p.0, end["time_s"].as_f64().unwrap()));
+        assert!(near(p.1, end["speed_mph"].as_f64().unwrap()));
+
+        let mut plan = crate::cmd::accel::Plan::new(u);
+        plan.curves = true;
+        let r = crate::cmd::accel::curves(&v, &Road::level(1.0), &plan, u).unwrap();
+        let j = crate::output::table::to_json(&r, u);
+        assert_eq!(default_mark(&r, u), Some(60.0));
+        let fig = curves_figure(&r, Some(60.0), &c);
+        let env = &fig.panels[0].series[0];
+        let row = &j["rows"][40];
+        let at = env.points[40];
+        assert!(near(at.0, row["speed_mph"].as_f64().unwrap()));
+        assert!(near(at.1, row["best_inv_accel_s2pft"].as_f64().unwrap()));
+    }
+
+    #[test]
     fn run_figure_has_a_curve_per_gear_and_the_marks() {
         let v = generic_car();
         let plan = crate::cmd::accel::Plan::new(UnitSystem::Si);
