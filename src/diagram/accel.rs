@@ -317,8 +317,7 @@ mod tests {
         let last_gear = fig.panels[0]
             .series
             .iter()
-            .filter(|s| s.name.starts_with("gear "))
-            .last()
+            .rfind(|s| s.name.starts_with("gear "))
             .unwrap();
         let p = *last_gear.points.last().unwrap();
         assert!(near(p.0, end["time_s"].as_f64().unwrap()));
