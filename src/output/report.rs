@@ -81,3 +81,50 @@ impl Summary {
         Value::Object(self.map)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn keys_carry_the_unit_and_values_are_converted_once() {
+        let mut s = Summary::new(UnitSystem::Us);
+        // 100 m/s = 223.694 mph; a display value is kept as given.
+        s.num("top_speed", Quantity::Speed, Some(100.0))
+            .num("none", Quantity::Force, None)
+            .display("to_speed", Quantity::Speed, 60.0)
+            .gear("held_gear", Some(2))
+            .gear("no_gear", None)
+            .plain("share", Some(f64::NAN))
+            .text("why", Some("top_speed"))
+            .list("marks", [1.0, 2.0], |&d, o| {
+                // 1 ft = 0.3048 m: 1 m is 3.2808 ft.
+                o.num("distance", Quantity::Distance, Some(d));
+            });
+        let v = s.into_value();
+        let top = v["top_speed_mph"].as_f64().unwrap();
+        assert!((top - 100.0 * 3600.0 / 1609.344).abs() < 1e-12);
+        assert!(v["none_lbf"].is_null());
+        assert_eq!(v["to_speed_mph"], 60.0);
+        assert_eq!(v["held_gear"], 3);
+        assert!(v["no_gear"].is_null() && v["share"].is_null());
+        assert_eq!(v["why"], "top_speed");
+        let d = v["marks"][1]["distance_ft"].as_f64().unwrap();
+        assert!((d - 2.0 / 0.3048).abs() < 1e-12);
+        // Keys in the order written.
+        let keys: Vec<&String> = v.as_object().unwrap().keys().collect();
+        assert_eq!(
+            keys,
+            [
+                "top_speed_mph",
+                "none_lbf",
+                "to_speed_mph",
+                "held_gear",
+                "no_gear",
+                "share",
+                "why",
+                "marks"
+            ]
+        );
+    }
+}
