@@ -291,6 +291,7 @@ impl RunKeys {
 /// A speed mark and when the run (or the 1/a integral) reached it.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SpeedHit {
+    /// The mark as given.
     pub mark: Mark,
     /// s; `None` where it was never reached.
     pub time: Option<f64>,
@@ -301,6 +302,7 @@ pub struct SpeedHit {
 /// A distance mark and when the run covered it.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DistanceHit {
+    /// The mark as given.
     pub mark: Mark,
     /// s; `None` where it was never covered.
     pub time: Option<f64>,
@@ -313,7 +315,9 @@ pub struct DistanceHit {
 pub struct Finish {
     /// The last sample (its quasi-static part for the slip model).
     pub end: AccelSample,
+    /// The up-shifts, in order.
     pub shifts: Vec<ShiftEvent>,
+    /// Why the run ended.
     pub outcome: Outcome,
     /// m/s²
     pub max_accel: f64,
@@ -323,6 +327,7 @@ pub struct Finish {
 /// answer, see the module notes).
 #[derive(Debug, Clone, PartialEq)]
 pub enum Ending {
+    /// The run and how it ended.
     Ran(Finish),
     /// It cannot move off (a steep grade).
     CannotMoveOff,
@@ -344,16 +349,22 @@ impl Ending {
 /// quasi-static model, [`SlipSample`] for the tyre-slip one.
 #[derive(Debug, Clone, PartialEq)]
 pub struct AccelResult<S = AccelSample> {
+    /// The vehicle's name.
     pub vehicle: String,
+    /// Which run was made (`from`, `to`, shift strategy, held gear).
     pub keys: RunKeys,
+    /// The model that ran.
     pub tyre_model: TyreModel,
     /// The front share of the drive torque; `None` for an AWD without a
     /// fixed share (`"ideal"`).
     pub front_share: Option<f64>,
     /// The rows at `--every`, the end of the run last; empty without a run.
     pub samples: Vec<S>,
+    /// The speed marks (`--marks`) and when they were reached.
     pub marks: Vec<SpeedHit>,
+    /// The distance marks (`--distance-marks`) and when they were covered.
     pub distance_marks: Vec<DistanceHit>,
+    /// How the run ended, or why there is none.
     pub ending: Ending,
     /// The slip model's tyre curve.
     pub tyre: Option<TyreCurve>,
@@ -496,12 +507,15 @@ impl<S: SampleColumns> Document for AccelResult<S> {
 /// The result of `--split-sweep` (SI).
 #[derive(Debug, Clone, PartialEq)]
 pub struct SweepResult {
+    /// The vehicle's name.
     pub vehicle: String,
+    /// Which runs were made (`from`, `to`, shift strategy, held gear).
     pub keys: RunKeys,
     /// `--distance`, m.
     pub distance: Option<f64>,
     /// What the runs are timed at: `distance`, `speed` (`--to`) or `none`.
     pub timed_at: &'static str,
+    /// The tyre curve of every run.
     pub tyre: TyreCurve,
     /// One point per share, in the order of the shares.
     pub points: Vec<SplitPoint>,
@@ -560,11 +574,15 @@ impl Document for SweepResult {
 /// the speed marks (SI).
 #[derive(Debug, Clone, PartialEq)]
 pub struct InverseResult {
+    /// The vehicle's name.
     pub vehicle: String,
     /// `--from` as given, display units.
     pub from: f64,
+    /// The number of gears (a pair of columns each).
     pub gears: usize,
+    /// One row per speed of the grid.
     pub rows: Vec<InverseAccelRow>,
+    /// The speed marks and the 1/a-integral time and distance to each.
     pub marks: Vec<SpeedHit>,
     /// Notes for stderr.
     pub notes: Vec<String>,
