@@ -1,70 +1,9 @@
-//! The summary builder ([`Summary`]: unit-suffixed keys, converted values)
-//! that every result's summary is written with, and the LEGACY dynamic
-//! result: [`Report`], a summary `Value` and a [`Table`] of [`Cell`]s.
-//!
-//! Legacy: only `accel` still builds a [`Report`]; every other command
-//! returns a typed result written through [`super::table`]. Once `accel`
-//! has a typed result too, [`Report`], [`Table`] and [`Cell`] go.
+//! The summary builder ([`Summary`]): unit-suffixed keys and values
+//! converted to the display units, with which every typed result writes
+//! its summary ([`super::table::Document::summary`]).
 
-use super::table::{json_entry, CsvCells, JsonHead, Output, Val};
 use crate::units::{Quantity, UnitSystem};
-use serde::ser::{Serialize, SerializeMap, SerializeSeq, Serializer};
 use serde_json::{json, Map, Value};
-use std::io::{self, Write};
-
-pub use super::table::Column;
-
-/// A table cell: SI number, text, or not defined (empty in CSV, null in JSON).
-#[derive(Debug, Clone, PartialEq)]
-pub enum Cell {
-    Num(f64),
-    /// A count or index (a gear), written without decimals.
-    Int(i64),
-    Text(String),
-    Empty,
-}
-
-impl From<f64> for Cell {
-    fn from(x: f64) -> Cell {
-        if x.is_finite() {
-            Cell::Num(x)
-        } else {
-            Cell::Empty
-        }
-    }
-}
-
-impl From<Option<f64>> for Cell {
-    fn from(x: Option<f64>) -> Cell {
-        x.map_or(Cell::Empty, Cell::from)
-    }
-}
-
-impl From<&str> for Cell {
-    fn from(s: &str) -> Cell {
-        Cell::Text(s.to_string())
-    }
-}
-
-/// Columns and rows of SI values.
-#[derive(Debug, Clone, Default)]
-pub struct Table {
-    pub columns: Vec<Column>,
-    pub rows: Vec<Vec<Cell>>,
-}
-
-impl Table {
-    pub fn new(columns: Vec<Column>) -> Table {
-        Table {
-            columns,
-            rows: Vec::new(),
-        }
-    }
-    pub fn push(&mut self, row: Vec<Cell>) {
-        debug_assert_eq!(row.len(), self.columns.len());
-        self.rows.push(row);
-    }
-}
 
 /// Builds the summary object with unit-suffixed keys and converted values.
 #[derive(Debug, Clone)]
@@ -143,172 +82,49 @@ impl Summary {
     }
 }
 
-/// A command's whole result.
-#[derive(Debug, Clone)]
-pub struct Report {
-    pub vehicle: String,
-    pub command: &'static str,
-    pub units: UnitSystem,
-    pub summary: Value,
-    pub table: Table,
-}
-
-/// Formats `x` with `decimals` decimals; `-0.000` is written `0.000` so that
-/// tiny negative noise does not change a golden file.
-pub fn fixed(x: f64, decimals: usize) -> String {
-    let mut s = String::new();
-    super::table::push_fixed(&mut s, x, decimals);
-    s
-}
-
-impl Cell {
-    /// The cell as the typed exporters read one.
-    fn val(&self) -> Val<'_> {
-        match self {
-            Cell::Num(x) => Val::Num(*x),
-            Cell::Int(i) => Val::Int(*i),
-            Cell::Text(s) => Val::Text(s),
-            Cell::Empty => Val::Empty,
-        }
-    }
-}
-
-impl Report {
-    /// CSV: header row of unit-suffixed names, then the rows.
-    pub fn write_csv<W: Write>(&self, out: W) -> io::Result<()> {
-        let mut w = CsvCells::new(out, &self.table.columns, self.units)?;
-        for row in &self.table.rows {
-            for (cell, col) in row.iter().zip(&self.table.columns) {
-                w.cell(col, cell.val())?;
-            }
-            w.end_row()?;
-        }
-        w.flush()
-    }
-
-    /// The JSON document (vehicle, command, units, summary, rows),
-    /// full-precision numbers.
-    pub fn to_json(&self) -> Value {
-        serde_json::to_value(self.document()).unwrap_or(Value::Null)
-    }
-
-    fn document(&self) -> JsonDocument<'_> {
-        JsonDocument {
-            report: self,
-            names: self
-                .table
-                .columns
-                .iter()
-                .map(|c| c.name(self.units))
-                .collect(),
-        }
-    }
-
-    /// The JSON document, serialised straight from the table (no
-    /// intermediate `Value` per row: a long accel run has thousands).
-    pub fn write_json<W: Write>(&self, mut out: W) -> io::Result<()> {
-        serde_json::to_writer_pretty(&mut out, &self.document())?;
-        out.write_all(b"\n")?;
-        out.flush()
-    }
-}
-
-impl Output for Report {
-    fn command(&self) -> &'static str {
-        self.command
-    }
-    fn write_csv(&self, out: &mut dyn Write) -> io::Result<()> {
-        Report::write_csv(self, out)
-    }
-    fn write_json(&self, out: &mut dyn Write) -> io::Result<()> {
-        Report::write_json(self, out)
-    }
-}
-
-/// The JSON document of a [`Report`].
-struct JsonDocument<'a> {
-    report: &'a Report,
-    names: Vec<String>,
-}
-
-impl Serialize for JsonDocument<'_> {
-    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        let r = self.report;
-        let mut m = s.serialize_map(Some(5))?;
-        JsonHead {
-            vehicle: &r.vehicle,
-            command: r.command,
-            units: r.units,
-            summary: &r.summary,
-        }
-        .entries(&mut m)?;
-        m.serialize_entry("rows", &JsonRows(self))?;
-        m.end()
-    }
-}
-
-struct JsonRows<'a>(&'a JsonDocument<'a>);
-
-impl Serialize for JsonRows<'_> {
-    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        let doc = self.0;
-        let mut seq = s.serialize_seq(Some(doc.report.table.rows.len()))?;
-        for row in &doc.report.table.rows {
-            seq.serialize_element(&JsonRow { doc, row })?;
-        }
-        seq.end()
-    }
-}
-
-struct JsonRow<'a> {
-    doc: &'a JsonDocument<'a>,
-    row: &'a [Cell],
-}
-
-impl Serialize for JsonRow<'_> {
-    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        let r = self.doc.report;
-        let mut m = s.serialize_map(Some(self.row.len()))?;
-        for ((cell, col), name) in self.row.iter().zip(&r.table.columns).zip(&self.doc.names) {
-            json_entry(&mut m, name, col, cell.val(), r.units)?;
-        }
-        m.end()
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
 
     #[test]
-    fn fixed_decimals_and_negative_zero() {
-        assert_eq!(fixed(1.23456, 2), "1.23");
-        assert_eq!(fixed(-0.0004, 3), "0.000");
-        assert_eq!(fixed(-0.0006, 3), "-0.001");
-    }
-
-    #[test]
-    fn csv_converts_units_and_leaves_undefined_empty() {
-        let mut t = Table::new(vec![
-            Column::new("speed", Quantity::Speed),
-            Column::new("gear1", Quantity::Force),
-        ]);
-        t.push(vec![Cell::Num(10.0), Cell::Empty]);
-        let r = Report {
-            vehicle: "x".into(),
-            command: "traction",
-            units: UnitSystem::Si,
-            summary: json!({}),
-            table: t,
-        };
-        let mut out = Vec::new();
-        r.write_csv(&mut out).unwrap();
+    fn keys_carry_the_unit_and_values_are_converted_once() {
+        let mut s = Summary::new(UnitSystem::Us);
+        // 100 m/s = 223.694 mph; a display value is kept as given.
+        s.num("top_speed", Quantity::Speed, Some(100.0))
+            .num("none", Quantity::Force, None)
+            .display("to_speed", Quantity::Speed, 60.0)
+            .gear("held_gear", Some(2))
+            .gear("no_gear", None)
+            .plain("share", Some(f64::NAN))
+            .text("why", Some("top_speed"))
+            .list("marks", [1.0, 2.0], |&d, o| {
+                // 1 ft = 0.3048 m: 1 m is 3.2808 ft.
+                o.num("distance", Quantity::Distance, Some(d));
+            });
+        let v = s.into_value();
+        let top = v["top_speed_mph"].as_f64().unwrap();
+        assert!((top - 100.0 * 3600.0 / 1609.344).abs() < 1e-12);
+        assert!(v["none_lbf"].is_null());
+        assert_eq!(v["to_speed_mph"], 60.0);
+        assert_eq!(v["held_gear"], 3);
+        assert!(v["no_gear"].is_null() && v["share"].is_null());
+        assert_eq!(v["why"], "top_speed");
+        let d = v["marks"][1]["distance_ft"].as_f64().unwrap();
+        assert!((d - 2.0 / 0.3048).abs() < 1e-12);
+        // Keys in the order written.
+        let keys: Vec<&String> = v.as_object().unwrap().keys().collect();
         assert_eq!(
-            String::from_utf8(out).unwrap(),
-            "speed_kmh,gear1_N\n36.00,\n"
+            keys,
+            [
+                "top_speed_mph",
+                "none_lbf",
+                "to_speed_mph",
+                "held_gear",
+                "no_gear",
+                "share",
+                "why",
+                "marks"
+            ]
         );
-        let j = r.to_json();
-        assert_eq!(j["rows"][0]["gear1_N"], Value::Null);
-        assert_eq!(j["rows"][0]["speed_kmh"], json!(36.0));
     }
 }

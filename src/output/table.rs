@@ -33,7 +33,7 @@
 
 use super::report::Summary;
 use crate::units::{Quantity, UnitSystem};
-use serde::ser::{Serialize, SerializeMap, SerializeSeq, Serializer};
+use serde::ser::{Serialize, SerializeMap, Serializer};
 use std::fmt::Write as _;
 use std::io::{self, Write};
 
@@ -234,19 +234,24 @@ impl<D: Document> Output for Exported<'_, D> {
     }
 }
 
-/// Appends `x` with `decimals` decimals to `buf`, exactly as `format!("{x:.decimals$}")`
-/// rounds (the exact binary value, ties to even); `-0.000` is written
-/// `0.000` so that tiny negative noise does not change a golden file.
-pub fn push_fixed(buf: &mut String, x: f64, decimals: usize) {
-    let mut digits = [0u8; DIGITS];
+/// Appends the text of [`push_fixed_std`] to `buf`, by [`fixed_fast`] where
+/// it can: the path of a CSV number, for the tests.
+#[cfg(test)]
+fn push_fixed(buf: &mut String, x: f64, decimals: usize) {
+    let mut digits = [0u8; 2 * DIGITS];
     match fixed_fast(x, decimals, &mut digits) {
         // The digits are ASCII.
-        Some(start) => buf.push_str(std::str::from_utf8(&digits[start..]).unwrap_or_default()),
+        Some(start) => {
+            buf.push_str(std::str::from_utf8(&digits[start..DIGITS]).unwrap_or_default())
+        }
         None => push_fixed_std(buf, x, decimals),
     }
 }
 
-/// [`push_fixed`] by the standard formatter.
+/// Appends `x` with `decimals` decimals by the standard formatter
+/// (`format!("{x:.decimals$}")`: the exact binary value rounded, ties to
+/// even), `-0.000` written `0.000` so that tiny negative noise does not
+/// change a golden file.
 fn push_fixed_std(buf: &mut String, x: f64, decimals: usize) {
     let start = buf.len();
     // Writing to a String cannot fail.
@@ -257,29 +262,40 @@ fn push_fixed_std(buf: &mut String, x: f64, decimals: usize) {
     }
 }
 
-/// Powers of ten that are exact in `f64` and in `u64`, for the decimals of
+/// Powers of ten that are exact in `f64`, for the decimals of
 /// [`fixed_fast`].
-const POW10: [u64; 10] = [
-    1,
-    10,
-    100,
-    1_000,
-    10_000,
-    100_000,
-    1_000_000,
-    10_000_000,
-    100_000_000,
-    1_000_000_000,
-];
+const POW10: [f64; 10] = [1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9];
 
 /// Room for the text of [`fixed_fast`]: a sign, 16 digits (below 2^52) or
 /// 10 (a zero and 9 decimals), and the point.
 const DIGITS: usize = 24;
 
-/// [`push_fixed`] for the common case, without the general float formatter:
-/// `|x| 10^decimals` below 2^52 and at most 9 decimals. The text is written
-/// right-aligned into `out`, and the index of its first byte returned;
-/// `None` (nothing written) outside that case.
+/// The text of [`fixed_fast`] in its first half, ending at `DIGITS`; the
+/// second half lets a copy of `DIGITS` bytes from the text's start have a
+/// length known when compiling (no call to `memcpy` per cell).
+type Digits = [u8; 2 * DIGITS];
+
+/// The two-digit texts `00` to `99`, for writing digits in pairs.
+static PAIRS: [[u8; 2]; 100] = {
+    let mut t = [[0u8; 2]; 100];
+    let mut i = 0;
+    while i < 100 {
+        t[i] = [b'0' + (i / 10) as u8, b'0' + (i % 10) as u8];
+        i += 1;
+    }
+    t
+};
+
+/// Writes the two digits of `n < 100` at `out[i..i + 2]`.
+#[inline]
+fn pair(out: &mut Digits, i: usize, n: u64) {
+    out[i..i + 2].copy_from_slice(&PAIRS[n as usize % 100]);
+}
+
+/// The text of [`push_fixed_std`] for the common case, without the general
+/// float formatter: `|x| 10^decimals` below 2^52 and at most 9 decimals. The text is written
+/// to end just before `out[DIGITS]`, and the index of its first byte
+/// returned; `None` (nothing written) outside that case.
 ///
 /// `p = fl(|x| 10^d)` has a fraction `f = p − ⌊p⌋` that is exact and a
 /// multiple of the ulp of `p`, as 0.5 is (p < 2^52). So when `f ≠ 0.5` the
@@ -287,21 +303,24 @@ const DIGITS: usize = 24;
 /// (it is within half an ulp of `p`), and only `f = 0.5` needs the rounding
 /// error of the product, which `fma` gives exactly: `|x| 10^d − p`. Zero
 /// error is a true tie, rounded to even, as the standard formatter does.
-fn fixed_fast(x: f64, decimals: usize, out: &mut [u8; DIGITS]) -> Option<usize> {
+#[inline(always)]
+fn fixed_fast(x: f64, decimals: usize, out: &mut Digits) -> Option<usize> {
     const LIMIT: f64 = (1u64 << 52) as f64;
     let scale = *POW10.get(decimals)?;
     let a = x.abs();
-    let p = a * scale as f64;
+    let p = a * scale;
     // NaN, infinities and large values go to the standard formatter.
     if p.is_nan() || p >= LIMIT {
         return None;
     }
     // p ≥ 0 and below 2^52: the conversion truncates, which is the floor,
-    // and both it and the fraction are exact.
-    let mut m = p as u64;
-    let f = p - m as f64;
+    // and both it and the fraction are exact (through i64, whose
+    // conversions are single instructions on x86-64).
+    let floor = p as i64;
+    let f = p - floor as f64;
+    let mut m = floor as u64;
     let up = if f == 0.5 {
-        let err = a.mul_add(scale as f64, -p);
+        let err = a.mul_add(scale, -p);
         err > 0.0 || (err == 0.0 && m % 2 == 1)
     } else {
         f > 0.5
@@ -309,10 +328,18 @@ fn fixed_fast(x: f64, decimals: usize, out: &mut [u8; DIGITS]) -> Option<usize> 
     if up {
         m += 1;
     }
-    // From the last digit back; no sign when the value rounds to zero.
+    // From the last digit back, ending at `out[DIGITS]`; no sign when the
+    // value rounds to zero.
     let negative = m != 0 && x.is_sign_negative();
     let mut i = DIGITS;
-    for _ in 0..decimals {
+    let mut left = decimals;
+    while left >= 2 {
+        i -= 2;
+        pair(out, i, m % 100);
+        m /= 100;
+        left -= 2;
+    }
+    if left == 1 {
         i -= 1;
         out[i] = b'0' + (m % 10) as u8;
         m /= 10;
@@ -321,13 +348,17 @@ fn fixed_fast(x: f64, decimals: usize, out: &mut [u8; DIGITS]) -> Option<usize> 
         i -= 1;
         out[i] = b'.';
     }
-    loop {
+    while m >= 100 {
+        i -= 2;
+        pair(out, i, m % 100);
+        m /= 100;
+    }
+    if m >= 10 {
+        i -= 2;
+        pair(out, i, m);
+    } else {
         i -= 1;
-        out[i] = b'0' + (m % 10) as u8;
-        m /= 10;
-        if m == 0 {
-            break;
-        }
+        out[i] = b'0' + m as u8;
     }
     if negative {
         i -= 1;
@@ -339,14 +370,22 @@ fn fixed_fast(x: f64, decimals: usize, out: &mut [u8; DIGITS]) -> Option<usize> 
 /// Bytes gathered before they go to the output.
 const CSV_BUFFER: usize = 1 << 16;
 
+/// Room kept after [`CSV_BUFFER`] for a number's field (a comma and the
+/// text of [`fixed_fast`], copied whole).
+const CSV_SLACK: usize = 64;
+
 /// Writes CSV records cell by cell into one buffer, numbers formatted in
-/// place (no string per cell). The quoting is the `csv` crate's default
-/// (`QuoteStyle::Necessary`): a field with a comma, a quote, CR or LF is
-/// quoted, its quotes doubled, and a record of nothing at all (one empty
-/// field) is written `""`; records end in `\n`.
+/// place (no string per cell, no allocation per cell or record). The
+/// quoting is the `csv` crate's default (`QuoteStyle::Necessary`): a field
+/// with a comma, a quote, CR or LF is quoted, its quotes doubled, and a
+/// record of nothing at all (one empty field) is written `""`; records end
+/// in `\n`.
 pub(crate) struct CsvCells<W: Write> {
     out: W,
+    /// `buf[..len]` is what is gathered; the buffer never shrinks below
+    /// [`CSV_BUFFER`] + [`CSV_SLACK`].
     buf: Vec<u8>,
+    len: usize,
     /// Bytes of the current record so far.
     record: usize,
     /// Fields of the current record so far.
@@ -364,7 +403,8 @@ impl<W: Write> CsvCells<W> {
     ) -> io::Result<CsvCells<W>> {
         let mut w = CsvCells {
             out,
-            buf: Vec::with_capacity(CSV_BUFFER + 1024),
+            buf: vec![0; CSV_BUFFER + CSV_SLACK],
+            len: 0,
             record: 0,
             fields: 0,
             scratch: String::new(),
@@ -372,88 +412,138 @@ impl<W: Write> CsvCells<W> {
         };
         for c in columns {
             let name = c.name(units);
-            w.field(name.as_bytes());
+            w.field(name.as_bytes())?;
         }
         w.end_row()?;
         Ok(w)
     }
 
+    /// Writes out what is gathered, to make room.
+    fn spill(&mut self) -> io::Result<()> {
+        self.out.write_all(&self.buf[..self.len])?;
+        self.len = 0;
+        Ok(())
+    }
+
+    /// Appends `bytes`, spilling first where they do not fit.
+    fn put(&mut self, bytes: &[u8]) -> io::Result<()> {
+        if self.len + bytes.len() > self.buf.len() {
+            self.spill()?;
+            if bytes.len() > self.buf.len() {
+                return self.out.write_all(bytes);
+            }
+        }
+        self.buf[self.len..self.len + bytes.len()].copy_from_slice(bytes);
+        self.len += bytes.len();
+        Ok(())
+    }
+
     /// A field as it is, quoted where it needs it.
-    fn field(&mut self, bytes: &[u8]) {
-        let start = self.buf.len();
+    fn field(&mut self, bytes: &[u8]) -> io::Result<()> {
+        let mut n = bytes.len();
         if self.fields > 0 {
-            self.buf.push(b',');
+            self.put(b",")?;
+            n += 1;
         }
         if bytes
             .iter()
             .any(|&b| matches!(b, b',' | b'"' | b'\r' | b'\n'))
         {
-            self.buf.push(b'"');
-            for &b in bytes {
-                if b == b'"' {
-                    self.buf.push(b'"');
+            self.put(b"\"")?;
+            for part in bytes.split_inclusive(|&b| b == b'"') {
+                self.put(part)?;
+                if part.last() == Some(&b'"') {
+                    self.put(b"\"")?;
+                    n += 1;
                 }
-                self.buf.push(b);
             }
-            self.buf.push(b'"');
+            self.put(b"\"")?;
+            n += 2;
         } else {
-            self.buf.extend_from_slice(bytes);
+            self.put(bytes)?;
         }
         self.fields += 1;
-        self.record += self.buf.len() - start;
+        self.record += n;
+        Ok(())
+    }
+
+    /// The field `digits[start..DIGITS]` (never quoted: digits, a point
+    /// and a sign), copied as `DIGITS` bytes into the room kept after the
+    /// buffer.
+    #[inline(always)]
+    fn number_field(&mut self, digits: &Digits, start: usize) -> io::Result<()> {
+        if self.len + 1 + DIGITS > self.buf.len() {
+            self.spill()?;
+        }
+        let mut at = self.len;
+        if self.fields > 0 {
+            self.buf[at] = b',';
+            at += 1;
+        }
+        let start = start.min(DIGITS);
+        self.buf[at..at + DIGITS].copy_from_slice(&digits[start..start + DIGITS]);
+        let n = at + (DIGITS - start) - self.len;
+        self.len += n;
+        self.fields += 1;
+        self.record += n;
+        Ok(())
     }
 
     /// One cell of column `col`.
+    #[inline(always)]
     pub(crate) fn cell(&mut self, col: &Column, v: Val<'_>) -> io::Result<()> {
+        let mut digits = [0u8; 2 * DIGITS];
         match v {
             // Never "NaN" or "inf" in a table: not defined is empty.
             Val::Num(x) if x.is_finite() => {
                 let x = col.convert(x, self.units);
-                let mut digits = [0u8; DIGITS];
                 match fixed_fast(x, col.decimals, &mut digits) {
-                    // Digits, a point and a sign: never quoted.
-                    Some(i) => self.field(&digits[i..]),
+                    Some(start) => self.number_field(&digits, start),
                     None => {
                         let mut s = std::mem::take(&mut self.scratch);
                         s.clear();
                         push_fixed_std(&mut s, x, col.decimals);
-                        self.field(s.as_bytes());
+                        let r = self.field(s.as_bytes());
                         self.scratch = s;
+                        r
                     }
                 }
             }
             Val::Num(_) | Val::Empty => self.field(b""),
+            // Exact as a float below 2^52, and written without decimals.
+            Val::Int(i) if i.unsigned_abs() < 1 << 52 => {
+                let start = fixed_fast(i as f64, 0, &mut digits).unwrap_or(DIGITS);
+                self.number_field(&digits, start)
+            }
             Val::Int(i) => {
                 let mut s = std::mem::take(&mut self.scratch);
                 s.clear();
                 let _ = write!(s, "{i}");
-                self.field(s.as_bytes());
+                let r = self.field(s.as_bytes());
                 self.scratch = s;
+                r
             }
             Val::Text(s) => self.field(s.as_bytes()),
         }
-        Ok(())
     }
 
     /// Ends the record.
     pub(crate) fn end_row(&mut self) -> io::Result<()> {
         if self.record == 0 {
-            self.buf.extend_from_slice(b"\"\"");
+            self.put(b"\"\"")?;
         }
-        self.buf.push(b'\n');
+        self.put(b"\n")?;
         self.record = 0;
         self.fields = 0;
-        if self.buf.len() >= CSV_BUFFER {
-            self.out.write_all(&self.buf)?;
-            self.buf.clear();
+        if self.len >= CSV_BUFFER {
+            self.spill()?;
         }
         Ok(())
     }
 
     /// Writes what is buffered and flushes the output.
     pub(crate) fn flush(&mut self) -> io::Result<()> {
-        self.out.write_all(&self.buf)?;
-        self.buf.clear();
+        self.spill()?;
         self.out.flush()
     }
 }
@@ -473,38 +563,103 @@ pub fn write_csv<T: Tabular + ?Sized>(t: &T, units: UnitSystem, out: impl Write)
 
 /// The JSON document: `vehicle`, `command`, `units`, `summary` and `rows`
 /// (one object per row, keyed by column name), full-precision numbers,
-/// serialised straight from the rows.
+/// written straight from the rows.
+///
+/// The head is serialised by serde_json's pretty printer with an empty
+/// `rows`; the rows are written here in the same layout (the key texts
+/// made once, each value by serde_json's own number and string writers),
+/// so a row costs no serializer state and no key escaping per cell.
 pub fn write_json<D: Document + ?Sized>(
     d: &D,
     units: UnitSystem,
     mut out: impl Write,
 ) -> io::Result<()> {
-    let cols = d.columns();
-    let names: Vec<String> = cols.iter().map(|c| c.spec.name(units)).collect();
     let mut summary = Summary::new(units);
     d.summary(&mut summary);
     let summary = summary.into_value();
-    let doc = JsonDocument {
-        head: JsonHead {
-            vehicle: d.vehicle(),
-            command: d.command(),
-            units,
-            summary: &summary,
-        },
-        rows: JsonRows {
-            rows: d.rows(),
-            cols: &cols,
-            names: &names,
-            units,
-        },
+    let head = JsonHead {
+        vehicle: d.vehicle(),
+        command: d.command(),
+        units,
+        summary: &summary,
     };
-    serde_json::to_writer_pretty(&mut out, &doc)?;
-    out.write_all(b"\n")?;
+    let mut text = serde_json::to_vec_pretty(&head)?;
+    // Gather the small writes here, where the writer's type is known, not
+    // through the caller's `dyn Write`.
+    let mut w = io::BufWriter::with_capacity(CSV_BUFFER, &mut out);
+    let rows = d.rows();
+    // The head ends `"rows": []` and the closing `\n}`.
+    const EMPTY_END: &[u8] = b"[]\n}";
+    debug_assert!(text.ends_with(EMPTY_END));
+    if rows.is_empty() || !text.ends_with(EMPTY_END) {
+        w.write_all(&text)?;
+    } else {
+        text.truncate(text.len() - EMPTY_END.len() + 1);
+        w.write_all(&text)?;
+        write_json_rows(&mut w, rows, &d.columns(), units)?;
+        w.write_all(b"\n  ]\n}")?;
+    }
+    w.write_all(b"\n")?;
+    w.flush()?;
+    drop(w);
     out.flush()
 }
 
-/// [`write_json`] as a value (for tests and callers that inspect it).
-pub fn to_json<D: Document + ?Sized>(d: &D, units: UnitSystem) -> serde_json::Value {
+/// The elements of the `rows` array as serde_json's pretty printer lays
+/// them out at depth 2: `\n    {\n      "key": value,\n …\n    }`, comma
+/// separated, `{}` for a row without columns.
+fn write_json_rows<R, W: Write>(
+    w: &mut W,
+    rows: &[R],
+    cols: &[Col<'_, R>],
+    units: UnitSystem,
+) -> io::Result<()> {
+    // `\n      "name": ` (the first) and `,\n      "name": ` (the others).
+    let keys = cols
+        .iter()
+        .enumerate()
+        .map(|(j, c)| {
+            let mut k = Vec::from(if j == 0 { &b"\n"[..] } else { b",\n" });
+            k.extend_from_slice(b"      ");
+            serde_json::to_writer(&mut k, &c.spec.name(units))?;
+            k.extend_from_slice(b": ");
+            Ok(k)
+        })
+        .collect::<io::Result<Vec<Vec<u8>>>>()?;
+    for (i, row) in rows.iter().enumerate() {
+        w.write_all(if i == 0 { b"\n    {" } else { b",\n    {" })?;
+        for (c, key) in cols.iter().zip(&keys) {
+            w.write_all(key)?;
+            json_value(w, &c.spec, c.get(row), units)?;
+        }
+        w.write_all(if cols.is_empty() { b"}" } else { b"\n    }" })?;
+    }
+    Ok(())
+}
+
+/// One cell of a JSON row: a number in display units (null if not
+/// finite), an integer, a text or null.
+fn json_value<W: Write>(w: &mut W, col: &Column, v: Val<'_>, units: UnitSystem) -> io::Result<()> {
+    match v {
+        // A value that cannot be written as a JSON number is null.
+        Val::Num(x) => {
+            let x = col.convert(x, units);
+            if x.is_finite() {
+                serde_json::to_writer(w, &x)?;
+            } else {
+                w.write_all(b"null")?;
+            }
+        }
+        Val::Int(i) => serde_json::to_writer(w, &i)?,
+        Val::Text(t) => serde_json::to_writer(w, t)?,
+        Val::Empty => w.write_all(b"null")?,
+    }
+    Ok(())
+}
+
+/// [`write_json`] as a value (for tests that inspect it).
+#[cfg(test)]
+pub(crate) fn to_json<D: Document + ?Sized>(d: &D, units: UnitSystem) -> serde_json::Value {
     let mut out = Vec::new();
     write_json(d, units, &mut out)
         .ok()
@@ -512,87 +667,24 @@ pub fn to_json<D: Document + ?Sized>(d: &D, units: UnitSystem) -> serde_json::Va
         .unwrap_or(serde_json::Value::Null)
 }
 
-/// The document's keys before its rows.
-pub(crate) struct JsonHead<'a> {
-    pub vehicle: &'a str,
-    pub command: &'a str,
-    pub units: UnitSystem,
-    pub summary: &'a serde_json::Value,
+/// The document's keys before its rows, and `rows` empty: the rows are
+/// written after it by [`write_json_rows`].
+struct JsonHead<'a> {
+    vehicle: &'a str,
+    command: &'a str,
+    units: UnitSystem,
+    summary: &'a serde_json::Value,
 }
 
-struct JsonDocument<'a, R> {
-    head: JsonHead<'a>,
-    rows: JsonRows<'a, R>,
-}
-
-impl<R> Serialize for JsonDocument<'_, R> {
+impl Serialize for JsonHead<'_> {
     fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
         let mut m = s.serialize_map(Some(5))?;
-        self.head.entries(&mut m)?;
-        m.serialize_entry("rows", &self.rows)?;
-        m.end()
-    }
-}
-
-impl JsonHead<'_> {
-    pub(crate) fn entries<M: SerializeMap>(&self, m: &mut M) -> Result<(), M::Error> {
         m.serialize_entry("vehicle", self.vehicle)?;
         m.serialize_entry("command", self.command)?;
         m.serialize_entry("units", self.units.name())?;
-        m.serialize_entry("summary", self.summary)
-    }
-}
-
-struct JsonRows<'a, R> {
-    rows: &'a [R],
-    cols: &'a [Col<'a, R>],
-    names: &'a [String],
-    units: UnitSystem,
-}
-
-impl<R> Serialize for JsonRows<'_, R> {
-    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        let mut seq = s.serialize_seq(Some(self.rows.len()))?;
-        for row in self.rows {
-            seq.serialize_element(&JsonRow { t: self, row })?;
-        }
-        seq.end()
-    }
-}
-
-struct JsonRow<'a, R> {
-    t: &'a JsonRows<'a, R>,
-    row: &'a R,
-}
-
-impl<R> Serialize for JsonRow<'_, R> {
-    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        let t = self.t;
-        let mut m = s.serialize_map(Some(t.cols.len()))?;
-        for (c, name) in t.cols.iter().zip(t.names) {
-            json_entry(&mut m, name, &c.spec, c.get(self.row), t.units)?;
-        }
+        m.serialize_entry("summary", self.summary)?;
+        m.serialize_entry("rows", &[(); 0])?;
         m.end()
-    }
-}
-
-/// One cell of a JSON row: a number in display units (null if not
-/// finite), an integer, a text or null.
-pub(crate) fn json_entry<M: SerializeMap>(
-    m: &mut M,
-    name: &str,
-    col: &Column,
-    v: Val<'_>,
-    units: UnitSystem,
-) -> Result<(), M::Error> {
-    match v {
-        // A value that cannot be written as a JSON number is null.
-        Val::Num(x) => {
-            m.serialize_entry(name, &Some(col.convert(x, units)).filter(|v| v.is_finite()))
-        }
-        Val::Int(i) => m.serialize_entry(name, &i),
-        Val::Text(t) => m.serialize_entry(name, t),
-        Val::Empty => m.serialize_entry(name, &None::<f64>),
     }
 }
 
@@ -905,6 +997,77 @@ mod tests {
             let c = cmd::tyre::curve_report("x", &curves, 0.1).unwrap();
             assert_eq!(agrees(&c, u), 1 + curves.len());
         }
+    }
+
+    #[test]
+    fn every_accel_mode_s_header_cells_and_json_keys_agree() {
+        use crate::cmd::accel::{self, Plan, TyreCurve};
+        use crate::model::fixtures::generic_car;
+        use crate::model::Road;
+        let v = generic_car();
+        let dry = crate::model::surface::surface("dry").unwrap();
+        let tyre = TyreCurve::new(dry.mf, "dry", None);
+        let road = tyre.road(&Road::level(1.0));
+        for u in [UnitSystem::Si, UnitSystem::Us] {
+            let mut plan = Plan::new(u);
+            plan.run.to = Some(30.0);
+            // time, speed, distance, gear, engine, accel, traction, resistance.
+            let r = accel::build(&v, &road, &plan, u).unwrap();
+            assert!(r.samples.len() > 100);
+            assert_eq!(agrees(&r, u), 8);
+            // The same 8, then slip, F_x and F_z per axle and wheel speeds.
+            plan.run.to = None;
+            plan.run.distance_limit = Some(60.0);
+            let r = accel::build_slip(&v, &road, &plan, &tyre, u).unwrap();
+            assert!(r.samples.len() > 10);
+            assert_eq!(agrees(&r, u), 8 + 8);
+            // share, time, speed: one row a share.
+            plan.sweep = Some(vec![0.0, 0.5, 1.0]);
+            let r = accel::sweep(&v, &road, &plan, &tyre, u).unwrap();
+            assert_eq!(agrees(&r, u), 3);
+            assert_eq!(r.points.len(), 3);
+            // speed, 5 gears' a and 1/a, best gear, a and 1/a.
+            let mut plan = Plan::new(u);
+            plan.curves = true;
+            let r = accel::curves(&v, &road, &plan, u).unwrap();
+            assert!(r.rows.len() > 100);
+            assert_eq!(agrees(&r, u), 1 + 2 * 5 + 3);
+        }
+    }
+
+    #[test]
+    fn csv_spills_long_records_and_long_fields_like_the_csv_crate() {
+        // A record longer than the buffer (numbers, integers and a text
+        // field longer than the buffer itself) written through CsvCells
+        // and, cell by cell in the same text, through the csv crate.
+        let num = Column::plain("x", 3);
+        let long = "ab,\"c".repeat(CSV_BUFFER / 2);
+        let mut ours = Vec::new();
+        let mut w = CsvCells::new(&mut ours, [&num], UnitSystem::Si).unwrap();
+        let mut theirs = csv::WriterBuilder::new()
+            .flexible(true)
+            .from_writer(Vec::new());
+        theirs.write_record(["x"]).unwrap();
+        for row in 0..3 {
+            let mut cells = Vec::new();
+            for k in 0..6000 {
+                let x = (k as f64 - 3000.5) * 1.37 + row as f64;
+                w.cell(&num, Val::Num(x)).unwrap();
+                cells.push(reference(x, 3));
+                w.cell(&num, Val::Int(k - 10)).unwrap();
+                cells.push((k - 10).to_string());
+            }
+            w.cell(&num, Val::Int(i64::MIN)).unwrap();
+            cells.push(i64::MIN.to_string());
+            w.cell(&num, Val::Text(&long)).unwrap();
+            cells.push(long.clone());
+            w.end_row().unwrap();
+            theirs.write_record(&cells).unwrap();
+        }
+        w.flush().unwrap();
+        drop(w);
+        assert!(ours.len() > 4 * CSV_BUFFER);
+        assert_eq!(ours, theirs.into_inner().unwrap());
     }
 
     #[test]
