@@ -36,12 +36,16 @@ pub struct Surface {
     pub description: &'static str,
     /// Magic Formula coefficients.
     pub mf: MagicFormula,
+    /// The curve's maximum `(κ, μ)`, as [`MagicFormula::peak`] finds it,
+    /// kept with the coefficients so that a run does not search for it (a
+    /// test holds the two equal to the bit).
+    pub peak: (f64, f64),
 }
 
 impl Surface {
     /// Peak adhesion coefficient (the curve's maximum).
     pub fn peak_mu(&self) -> f64 {
-        self.mf.peak().1
+        self.peak.1
     }
     /// Locked-wheel (sliding) adhesion, the curve at κ = 1.
     pub fn sliding_mu(&self) -> f64 {
@@ -61,6 +65,7 @@ pub const SURFACES: [Surface; 4] = [
             d: 1.0,
             e: 0.97,
         },
+        peak: (0.1801943946613488, 1.0),
     },
     Surface {
         name: "wet",
@@ -71,6 +76,7 @@ pub const SURFACES: [Surface; 4] = [
             d: 0.82,
             e: 1.0,
         },
+        peak: (0.08816435819089119, 0.82),
     },
     Surface {
         name: "snow",
@@ -81,6 +87,7 @@ pub const SURFACES: [Surface; 4] = [
             d: 0.3,
             e: 1.0,
         },
+        peak: (0.3114815377122396, 0.3),
     },
     Surface {
         name: "ice",
@@ -91,6 +98,7 @@ pub const SURFACES: [Surface; 4] = [
             d: 0.1,
             e: 1.0,
         },
+        peak: (0.38935192214029934, 0.1),
     },
 ];
 
@@ -105,6 +113,13 @@ pub fn surface(name: &str) -> Option<&'static Surface> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_kept_peaks_are_the_searched_ones_to_the_bit() {
+        for s in &SURFACES {
+            assert_eq!(s.peak, s.mf.peak(), "{}", s.name);
+        }
+    }
 
     #[test]
     fn magic_formula_zero_slip_and_peak_equals_d_when_c_exceeds_one() {
