@@ -237,7 +237,7 @@ pub fn tyre_curve(v: &Vehicle, args: &RoadArgs) -> Result<TyreCurve> {
     };
     let peak = mf.peak().1;
     if !(peak.is_finite() && peak > 0.0) {
-        crate::usage!(
+        usage!(
             "--mu: the {source} tyre curve has no positive peak to scale to {mu}; check its Magic Formula"
         );
     }
@@ -702,7 +702,7 @@ pub fn options(args: &AccelArgs, u: UnitSystem) -> Result<Plan> {
     let mut p = Plan::new(u);
     p.curves = args.curves;
     p.tyre_model = match (args.tyre_model, &args.split_sweep) {
-        (Some(TyreModel::QuasiStatic), Some(_)) => crate::usage!(
+        (Some(TyreModel::QuasiStatic), Some(_)) => usage!(
             "--split-sweep: the sweep runs the tyre-slip model; drop --tyre-model quasi-static"
         ),
         (Some(m), _) => m,
@@ -723,14 +723,12 @@ pub fn options(args: &AccelArgs, u: UnitSystem) -> Result<Plan> {
             ("--shift", args.shift.is_some()),
         ];
         if let Some((name, _)) = given.iter().find(|g| g.1) {
-            crate::usage!(
+            usage!(
                 "{name}: does not apply to --curves (the 1/a table is on a speed grid, best gear, no shift time)"
             );
         }
     } else if args.step.is_some() {
-        crate::usage!(
-            "--step: applies to the --curves table only; the time series is spaced by --every"
-        );
+        usage!("--step: applies to the --curves table only; the time series is spaced by --every");
     }
     if let Some(step) = &args.step {
         p.step = super::step(step, u);
@@ -742,7 +740,7 @@ pub fn options(args: &AccelArgs, u: UnitSystem) -> Result<Plan> {
     if let Some(to) = &args.to {
         let to = speed_mark(to, u);
         if to.si <= from.si {
-            crate::usage!(
+            usage!(
                 "--from/--to: expected --to above --from, found from {} and to {}",
                 mark_text(from.label, u),
                 mark_text(to.label, u)
@@ -763,14 +761,14 @@ pub fn options(args: &AccelArgs, u: UnitSystem) -> Result<Plan> {
     if let Some(dt) = args.dt {
         if p.tyre_model == TyreModel::Slip {
             if !(MIN_SLIP_DT..=MAX_SLIP_DT).contains(&dt) {
-                crate::usage!(
+                usage!(
                     "--dt: expected an integration step of the slip model between {MIN_SLIP_DT} s and {MAX_SLIP_DT} s (default {SLIP_DT} s), found {dt} s"
                 );
             }
             p.slip_dt = dt;
         } else {
             if !(MIN_DT..=MAX_DT).contains(&dt) {
-                crate::usage!(
+                usage!(
                     "--dt: expected an integration step between {MIN_DT} s and {MAX_DT} s (default {DEFAULT_DT} s), found {dt} s"
                 );
             }
@@ -781,7 +779,7 @@ pub fn options(args: &AccelArgs, u: UnitSystem) -> Result<Plan> {
     if let Some(list) = &args.split_sweep {
         p.sweep = Some(list.display(u));
         if p.run.distance_limit.is_none() && p.run.to.is_none() {
-            crate::usage!(
+            usage!(
                 "--split-sweep: needs an end mark to time the runs at: --distance (e.g. --distance 100m) or --to"
             );
         }
@@ -790,7 +788,7 @@ pub fn options(args: &AccelArgs, u: UnitSystem) -> Result<Plan> {
             ("--marks", args.marks.is_some()),
         ];
         if let Some((name, _)) = given.iter().find(|g| g.1) {
-            crate::usage!(
+            usage!(
                 "{name}: does not apply to --split-sweep (one row per front share, timed at the end mark)"
             );
         }
@@ -809,7 +807,7 @@ fn check_gear(v: &Vehicle, plan: &Plan) -> Result<()> {
     let gears = v.transmission.gears();
     if let Some(g) = plan.run.hold_gear {
         if g >= gears {
-            crate::usage!(
+            usage!(
                 "--gear: gear {} does not exist: {} has {gears} gear{}",
                 g + 1,
                 v.name,
@@ -823,19 +821,7 @@ fn check_gear(v: &Vehicle, plan: &Plan) -> Result<()> {
 /// An error of the core that is the user's to fix, with the option named.
 fn usage_of(e: &AccelError, v: &Vehicle) -> Error {
     match e {
-        AccelError::InvalidOption { name, .. } => {
-            let option = match *name {
-                "time_limit" => "time",
-                "distance_limit" => "distance",
-                "front_share" => "split",
-                "split_sweep" | "split_sweep.start" | "split_sweep.end" | "split_sweep.step" => {
-                    "split-sweep"
-                }
-                n => n,
-            };
-            usage(&format!("--{option}"), e)
-        }
-        AccelError::NoSuchGear { .. } | AccelError::HeldGearOutOfRange { .. } => usage("--gear", e),
+        AccelError::HeldGearOutOfRange { .. } => usage("--gear", e),
         AccelError::NoGear { .. } => usage("--from", e),
         AccelError::CannotMoveOff { .. }
         | AccelError::NoAcceleration { .. }
@@ -974,7 +960,7 @@ fn time_series<S: RunSample, M: Dynamics<Sample = S>>(
             (ending, Vec::new(), None, None)
         }
         Ok(run) => {
-            let rows = run.resample(plan.every).map_err(|e| usage("--every", e))?;
+            let rows = run.resample(plan.every);
             let samples = with_end(rows, *run.end(), |r| r.base().time, plan.every);
             let finish = Finish {
                 end: *run.end().base(),

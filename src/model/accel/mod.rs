@@ -296,22 +296,6 @@ impl Outcome {
 /// Why a run could not start.
 #[derive(Debug, Clone, PartialEq)]
 pub enum AccelError {
-    /// An option is out of range.
-    InvalidOption {
-        /// The option's name.
-        name: &'static str,
-        /// Its value (SI).
-        value: f64,
-        /// What it should be.
-        expected: &'static str,
-    },
-    /// `hold_gear` names a gear the transmission does not have.
-    NoSuchGear {
-        /// The gear asked for, 0-based.
-        gear: usize,
-        /// How many gears there are.
-        gears: usize,
-    },
     /// The held gear's engine speed at the start speed is outside its range.
     HeldGearOutOfRange {
         /// The held gear, 0-based.
@@ -352,12 +336,6 @@ impl fmt::Display for AccelError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let kmh = |v: f64| v * 3.6;
         match *self {
-            AccelError::InvalidOption { name, value, expected } => {
-                write!(f, "acceleration option `{name}` is {value}; expected {expected}")
-            }
-            AccelError::NoSuchGear { gear, gears } => {
-                write!(f, "gear {} does not exist: the transmission has {gears} gears", gear + 1)
-            }
             AccelError::HeldGearOutOfRange { gear, speed, engine_rpm } => write!(
                 f,
                 "gear {} cannot run at the start speed {:.1} km/h: the engine would turn {engine_rpm:.0} rpm, \
@@ -524,8 +502,14 @@ impl Vehicle {
     ) -> Result<usize, AccelError> {
         let gears = self.transmission.gears();
         let v0 = opts.from;
+        // A held gear the transmission has is the caller's contract (the
+        // command line checks it against the vehicle).
+        debug_assert!(
+            opts.hold_gear.is_none_or(|g| g < gears),
+            "hold_gear {:?} of {gears} gears",
+            opts.hold_gear
+        );
         let g0 = match opts.hold_gear {
-            Some(g) if g >= gears => return Err(AccelError::NoSuchGear { gear: g, gears }),
             Some(g) if !self.gear_runs(g, v0) => {
                 return Err(AccelError::HeldGearOutOfRange {
                     gear: g,
@@ -583,16 +567,7 @@ impl Vehicle {
             v: opts.from,
             w: [],
         };
-        let run = run::run(model, opts, opts.dt, Mode::Drive(g0), s0);
-        // A run whose numbers overflow is an error, never NaN in a table.
-        if let Some(bad) = run
-            .samples
-            .iter()
-            .find(|s| !(s.speed.is_finite() && s.distance.is_finite() && s.accel.is_finite()))
-        {
-            return Err(AccelError::NonFinite { time: bad.time });
-        }
-        Ok(run)
+        run::run(model, opts, opts.dt, Mode::Drive(g0), s0)
     }
 }
 

@@ -112,7 +112,7 @@ fn constant_force_without_drag_matches_uniform_acceleration() {
     let tq = time_to_distance(&r, QUARTER_MILE);
     assert!(rel(tq, (2.0 * QUARTER_MILE / a).sqrt()) < 1e-12, "{tq}");
     assert!(rel(r.max_accel, a) < 1e-12);
-    for row in r.resample(0.1).unwrap() {
+    for row in r.resample(0.1) {
         assert!((row.speed - a * row.time).abs() < 1e-9, "{row:?}");
         assert!(
             (row.distance - 0.5 * a * row.time * row.time).abs() < 1e-9,
@@ -194,7 +194,7 @@ fn constant_force_against_quadratic_drag_follows_tanh() {
         rel(tq, tau * (QUARTER_MILE / (vt * tau)).exp().acosh()) < 1e-10,
         "{tq}"
     );
-    for row in r.resample(0.25).unwrap() {
+    for row in r.resample(0.25) {
         let t = row.time;
         assert!((row.speed - vt * (t / tau).tanh()).abs() < 1e-9, "{row:?}");
         assert!(
@@ -779,7 +779,7 @@ fn resample_gives_rows_at_multiples_of_the_interval_with_exact_model_values() {
             ..opts()
         },
     );
-    let rows = r.resample(DEFAULT_EVERY).unwrap();
+    let rows = r.resample(DEFAULT_EVERY);
     assert_eq!(
         rows.len(),
         (r.duration() / DEFAULT_EVERY).floor() as usize + 1
@@ -807,7 +807,14 @@ fn resample_gives_rows_at_multiples_of_the_interval_with_exact_model_values() {
     assert_eq!((at.phase, at.gear), (Phase::Shift, s.to_gear));
     assert_eq!(r.at_time(-1.0), None);
     assert_eq!(r.at_time(r.duration() + 1.0), None);
-    assert!(r.resample(0.0).is_err() && r.resample(f64::NAN).is_err() && r.resample(1e-9).is_err());
+    #[cfg(debug_assertions)]
+    for every in [0.0, f64::NAN, 1e-9] {
+        let r = r.clone();
+        assert!(
+            std::panic::catch_unwind(move || r.resample(every)).is_err(),
+            "{every}"
+        );
+    }
 }
 
 #[test]
@@ -890,15 +897,16 @@ fn bad_requests_are_errors_naming_the_problem() {
     let car = generic_car();
     let road = dry();
     let err = |o: AccelOptions| car.accelerate(&road, &o).unwrap_err();
-    let e = err(AccelOptions {
-        hold_gear: Some(7),
-        ..opts()
-    });
-    assert_eq!(e, AccelError::NoSuchGear { gear: 7, gears: 5 });
-    assert!(
-        e.to_string().contains("gear 8") && e.to_string().contains("5 gears"),
-        "{e}"
-    );
+    // A gear the transmission does not have is the caller's contract.
+    #[cfg(debug_assertions)]
+    {
+        let (car, road) = (car.clone(), road);
+        let o = AccelOptions {
+            hold_gear: Some(7),
+            ..opts()
+        };
+        assert!(std::panic::catch_unwind(move || car.accelerate(&road, &o)).is_err());
+    }
     assert!(matches!(
         err(AccelOptions {
             hold_gear: Some(0),

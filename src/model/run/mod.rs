@@ -395,7 +395,7 @@ pub fn run<M: Dynamics>(
     dt: f64,
     mode0: Mode,
     s0: State<M::W>,
-) -> Trajectory<M> {
+) -> Result<Trajectory<M>, AccelError> {
     let shift_time = model.vehicle().transmission.shift_time.max(0.0);
     let sim = Sim {
         model: &model,
@@ -413,7 +413,17 @@ pub fn run<M: Dynamics>(
         model,
     };
     run.max_accel = run.peak();
-    run
+    // A run whose numbers overflow is an error, never NaN in a table: one
+    // rule for every model.
+    if let Some(bad) = run
+        .samples
+        .iter()
+        .map(|s| s.base())
+        .find(|s| !(s.speed.is_finite() && s.distance.is_finite() && s.accel.is_finite()))
+    {
+        return Err(AccelError::NonFinite { time: bad.time });
+    }
+    Ok(run)
 }
 
 /// The integrated state at time `t` between samples `a` and `b`.
@@ -500,25 +510,25 @@ impl<M: Dynamics> Trajectory<M> {
     /// The run at `t = 0, every, 2·every, …` up to its end, each row stamped
     /// with its exact time (a last time within a rounding error of the end
     /// gives the end state).
-    pub fn resample(&self, every: f64) -> Result<Vec<M::Sample>, AccelError> {
+    ///
+    /// `every` is above 0 and gives at most about [`MAX_ROWS`] rows: the
+    /// command line enforces it, the core asserts it in debug builds.
+    pub fn resample(&self, every: f64) -> Vec<M::Sample> {
         let end = self.duration();
         let n = end / every;
-        if !(every > 0.0 && every.is_finite() && n < MAX_ROWS as f64) {
-            return Err(AccelError::InvalidOption {
-                name: "every",
-                value: every,
-                expected: "an output interval above 0 giving at most a million rows",
-            });
-        }
+        debug_assert!(
+            every > 0.0 && every.is_finite() && n <= MAX_ROWS as f64 * (1.0 + 1e-9),
+            "output interval {every} s over {end} s"
+        );
         let rows = (n + 1e-9).floor() as usize + 1;
-        Ok((0..rows)
+        (0..rows)
             .map(|k| {
                 let t = k as f64 * every;
                 let mut row = self.at_time(t.min(end)).unwrap_or(*self.end());
                 row.base_mut().time = t;
                 row
             })
-            .collect())
+            .collect()
     }
 
     /// Time and distance at which the run first reaches each speed (m/s).

@@ -230,3 +230,35 @@ fn a_dense_smooth_curve_steps_across_its_points_and_stays_accurate() {
     // from 1000 to 2000 rpm and near it above).
     assert!((11.0..14.0).contains(&t_dense), "{t_dense}");
 }
+
+#[test]
+fn neither_model_returns_a_non_finite_sample() {
+    // Drag of 1e300: the quasi-static step overflows at once and is an
+    // error; the slip model holds the car at rest (no rolling back) and
+    // stays finite. Either way no sample with a NaN or an infinity leaves
+    // the engine: the rule is the engine's, not a model's.
+    let mut car = generic_car();
+    car.body.drag_coefficient = 1e300;
+    let road = Road::level(1.0);
+    let o = AccelOptions {
+        distance_limit: Some(100.0),
+        time_limit: Some(5.0),
+        ..AccelOptions::default()
+    };
+    let finite =
+        |b: &AccelSample| b.speed.is_finite() && b.distance.is_finite() && b.accel.is_finite();
+    match car.accelerate(&road, &o) {
+        Err(AccelError::NonFinite { .. }) => {}
+        Ok(r) => assert!(r.samples.iter().all(|s| finite(s.base()))),
+        Err(e) => panic!("{e}"),
+    }
+    match car.accelerate_slip(&road, &o, &SlipOptions::default()) {
+        Err(AccelError::NonFinite { .. }) => {}
+        Ok(r) => assert!(r.samples.iter().all(|s| finite(s.base()))),
+        Err(e) => panic!("{e}"),
+    }
+    assert!(matches!(
+        car.accelerate(&road, &o),
+        Err(AccelError::NonFinite { .. })
+    ));
+}

@@ -1,4 +1,4 @@
-//! The two-axle tyre-slip model: the Chalmers assignment's Task 2
+//! The two-axle tyre-slip model of the course assignment in docs/model.md §12
 //! as a second, higher-fidelity acceleration run beside the quasi-static one
 //! of [`super::accel`].
 //!
@@ -63,7 +63,6 @@ use super::road::Road;
 use super::run::{self, Dynamics, Mode, Trajectory};
 use super::surface::{MagicFormula, DEFAULT_SURFACE};
 use super::vehicle::{Drive, Vehicle};
-use std::f64::consts::PI;
 
 mod output;
 #[cfg(test)]
@@ -244,11 +243,11 @@ impl run::RunSample for SlipSample {
 impl SlipSample {
     /// Front wheel speed, rpm.
     pub fn wheel_rpm_front(&self) -> f64 {
-        self.wheel_speed_front * 60.0 / (2.0 * PI)
+        Rpm::from_rad_s(self.wheel_speed_front).0
     }
     /// Rear wheel speed, rpm.
     pub fn wheel_rpm_rear(&self) -> f64 {
-        self.wheel_speed_rear * 60.0 / (2.0 * PI)
+        Rpm::from_rad_s(self.wheel_speed_rear).0
     }
 }
 
@@ -378,7 +377,7 @@ impl Model {
 
     /// Engine speed (rpm) the wheels impose in `gear` through the differential.
     fn rpm_of(&self, gear: usize, wc: f64) -> Rpm {
-        Rpm(wc * self.vehicle.transmission.overall_ratio(gear) * 60.0 / (2.0 * PI))
+        Rpm::from_rad_s(wc * self.vehicle.transmission.overall_ratio(gear))
     }
 
     /// The speed the engine sees, `r ω_c (1 − driveline slip)`: the vehicle
@@ -724,6 +723,6 @@ impl Vehicle {
             v: v0,
             w: [v0 / r, v0 / r],
         };
-        Ok(run::run(model, opts, slip.dt, mode0, s0))
+        run::run(model, opts, slip.dt, mode0, s0)
     }
 }

@@ -523,7 +523,7 @@ fn with_wheel_spin_never_faster_than_the_quasi_static_bound() {
             let tb = b.time_to_distance(&[d])[0].time.expect("reached");
             assert!(ts >= tb, "{} {name} {d} m: {ts} < bound {tb}", car.name);
         }
-        for row in s.resample(0.1).unwrap() {
+        for row in s.resample(0.1) {
             if let Some(bs) = b.at_time(row.base.time) {
                 assert!(
                     row.base.speed <= bs.speed + 1e-9,
@@ -650,14 +650,6 @@ fn the_same_option_errors_as_the_quasi_static_run() {
     let road = road_of(&mf("dry"), 0.0);
     let so = SlipOptions::default();
     let o = AccelOptions {
-        hold_gear: Some(7),
-        ..Default::default()
-    };
-    assert_eq!(
-        car.accelerate_slip(&road, &o, &so).unwrap_err(),
-        AccelError::NoSuchGear { gear: 7, gears: 5 }
-    );
-    let o = AccelOptions {
         hold_gear: Some(4),
         ..Default::default()
     };
@@ -732,10 +724,9 @@ fn marks_and_resampling_agree_with_the_samples() {
         at.base.speed
     );
     assert!((at.base.distance - v.distance.unwrap()).abs() < 1e-9);
-    let rows = r.resample(0.1).unwrap();
+    let rows = r.resample(0.1);
     assert_eq!(rows.len(), (end.time / 0.1).floor() as usize + 1);
     assert!(rows.iter().all(all_finite));
-    assert!(r.resample(0.0).is_err());
     assert!(r.time_to_distance(&[5000.0])[0].time.is_none());
 }
 
