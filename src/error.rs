@@ -71,8 +71,8 @@ impl From<anyhow::Error> for Error {
     }
 }
 
-/// `return Err(Error::Usage(..))` with a formatted message.
-#[macro_export]
+/// `return Err(Error::Usage(..))` with a formatted message (crate-local:
+/// `#[macro_use]` on this module puts it in scope of the modules after it).
 macro_rules! usage {
     ($($t:tt)*) => { return Err($crate::Error::Usage(format!($($t)*)).into()) };
 }

@@ -133,15 +133,6 @@ impl Kind {
         }
     }
 
-    /// The unit of the value [`parse_quantity`] returns.
-    pub fn returned_unit(self) -> &'static str {
-        match self {
-            Kind::VehicleSpeed => "m/s",
-            Kind::Power => "W",
-            k => k.canonical_unit(),
-        }
-    }
-
     /// A typical value in the canonical unit, for messages.
     pub fn example(self) -> &'static str {
         match self {

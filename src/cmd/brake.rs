@@ -57,7 +57,7 @@ pub fn options(args: &BrakeArgs, u: UnitSystem) -> Result<BrakeOptions> {
     // Each value is checked when read; what is left is how they go together.
     let (from, to) = (args.from.si(u), args.to.si(u));
     if to >= from {
-        crate::usage!(
+        usage!(
             "--from/--to: expected 0 <= to < from, found from {} and to {} {}",
             args.from.display(u),
             args.to.display(u),

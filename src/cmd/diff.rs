@@ -28,7 +28,7 @@ pub fn run(args: &DiffArgs) -> Result<()> {
         abs: args.abs,
     };
     if args.expected.as_os_str() == "-" && args.actual.as_os_str() == "-" {
-        crate::usage!("diff: only one of the two tables can be standard input (`-`)");
+        usage!("diff: only one of the two tables can be standard input (`-`)");
     }
     let left = read(&args.expected)?;
     let right = read(&args.actual)?;

@@ -17,7 +17,7 @@ pub fn run(args: &ExamplesArgs) -> Result<()> {
         }),
         Some(name) => match find(name) {
             Some(e) => write::stdout(|w| w.write_all(e.text.as_bytes())),
-            None => crate::usage!(
+            None => usage!(
                 "examples: no bundled example `{name}`; expected one of {}",
                 names().join(", ")
             ),

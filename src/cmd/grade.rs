@@ -14,9 +14,7 @@ use crate::Result;
 pub fn run(args: &GradeArgs) -> Result<()> {
     let c = &args.common;
     if c.road.grade.is_some() {
-        crate::usage!(
-            "--grade: the grade command finds the steepest grade itself; leave --grade out"
-        );
+        usage!("--grade: the grade command finds the steepest grade itself; leave --grade out");
     }
     let loaded = load_vehicle(&c.vehicle, &c.out)?;
     let road = road(&c.road, c.out.units);

@@ -29,7 +29,7 @@ pub fn man(args: &ManArgs) -> Result<()> {
         None => cmd,
         Some(name) => match cmd.find_subcommand(name) {
             Some(sub) => sub.clone(),
-            None => crate::usage!(
+            None => usage!(
                 "man: no command `{name}`; expected one of {}",
                 cmd.get_subcommands()
                     .map(|s| s.get_name())

@@ -13,6 +13,11 @@
 //! - [`slip`]: the two-axle tyre-slip model with wheel dynamics (a second acceleration run).
 //! - [`braking`]: brake-force distribution, lock-up, braking and stopping distance.
 //! - [`ssd`]: AASHTO stopping sight distance.
+//! - [`run`]: the one run engine both acceleration models plug into, and
+//!   its [`run::Trajectory`].
+//! - [`numeric`]: roots, maximisation, linear systems, quadrature, RK4,
+//!   event location and interpolation, shared by every model.
+//! - [`fixtures`]: two vehicles in code, for tests and benchmarks.
 
 pub mod accel;
 pub mod adhesion;

@@ -10,8 +10,10 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 pub(crate) const DENSE_KINK: f64 = 1e-7;
 
 /// Engine or motor speed, rpm. A newtype, so that an engine speed never
-/// stands where a road speed in m/s is meant: the two meet only in
-/// [`Vehicle::rpm_at_speed`] and [`Vehicle::speed_at_rpm`].
+/// stands where a road speed in m/s is meant: the two meet through the
+/// gearing in [`Vehicle::rpm_at_speed`] and [`Vehicle::speed_at_rpm`] (and,
+/// for the tyre-slip model, through the wheel speeds in rad/s,
+/// [`Rpm::from_rad_s`]).
 #[derive(Debug, Clone, Copy, PartialEq, PartialOrd, Default)]
 pub struct Rpm(pub f64);
 

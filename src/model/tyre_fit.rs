@@ -1,7 +1,7 @@
 //! Least-squares fit of the longitudinal Magic Formula
 //! `μ(κ) = D sin(C atan(Bκ − E(Bκ − atan Bκ)))` to measured `(κ, μ)` points.
 //!
-//! The Chalmers assignment (Task 1b) tunes C, D and E by hand over
+//! The course assignment of docs/validation.md §4 tunes C, D and E by hand over
 //! nested loops, with B tied to the initial slope `BCD = dμ/dκ|₀`. Here the
 //! same four coefficients are found by Levenberg–Marquardt on the sum of
 //! squared residuals, started where the shape of the data puts them
@@ -390,7 +390,7 @@ pub fn fit_magic_formula(data: &[(f64, f64)]) -> Result<MfFit, FitError> {
     best_fit(data, Param::Free, starts(d, kp, mu_s, slope))
 }
 
-/// The seed's procedure: the initial slope `K = BCD` held at `slope`
+/// The assignment's procedure (docs/validation.md §4): the initial slope `K = BCD` held at `slope`
 /// (`dμ/dκ` at zero slip), C, D and E fitted, `B = K / (C D)`.
 pub fn fit_magic_formula_with_slope(data: &[(f64, f64)], slope: f64) -> Result<MfFit, FitError> {
     if !(slope.is_finite() && slope > 0.0) {
@@ -482,8 +482,8 @@ mod tests {
     }
 
     #[test]
-    fn recovers_the_seeds_fitted_curve() {
-        // Seed 003, Task 1b: C = 1.5, D = 0.95, E = −4, and
+    fn recovers_the_assignments_fitted_curve() {
+        // The course assignment of docs/validation.md §4: C = 1.5, D = 0.95, E = −4, and
         // B = 100 atan(3π/180) / (C D) = 100 · 0.052312 / 1.425 = 3.6710.
         let b = 100.0 * (3.0 * PI / 180.0f64).atan() / (1.5 * 0.95);
         assert!((b - 3.671).abs() < 1e-3, "{b}");

@@ -1,5 +1,4 @@
 //! Running the vperf binary from integration tests.
-#![allow(dead_code)]
 
 use std::path::PathBuf;
 use std::process::{Command, Output, Stdio};
