@@ -424,19 +424,19 @@ pub enum SurfaceName {
 impl SurfaceName {
     /// The surface of this name.
     pub fn surface(self) -> &'static Surface {
-        let name = match self {
-            SurfaceName::Dry => "dry",
-            SurfaceName::Wet => "wet",
-            SurfaceName::Snow => "snow",
-            SurfaceName::Ice => "ice",
-        };
-        // Every name is one of `surface::SURFACES` (a test checks it).
-        surface::surface(name).unwrap_or(&surface::SURFACES[0])
+        // The order of `surface::SURFACES` (a test checks the names agree).
+        &surface::SURFACES[match self {
+            SurfaceName::Dry => 0,
+            SurfaceName::Wet => 1,
+            SurfaceName::Snow => 2,
+            SurfaceName::Ice => 3,
+        }]
     }
 
-    /// The default surface.
+    /// The default surface, dry asphalt (`surface::DEFAULT_SURFACE`; a test
+    /// checks the two agree).
     pub fn default_surface() -> &'static Surface {
-        surface::surface(surface::DEFAULT_SURFACE).unwrap_or(&surface::SURFACES[0])
+        SurfaceName::Dry.surface()
     }
 }
 
