@@ -15,7 +15,7 @@
 //! - [`ssd`]: AASHTO stopping sight distance.
 //! - [`run`]: the one run engine both acceleration models plug into, and
 //!   its [`run::Trajectory`].
-//! - [`numeric`]: roots, maximisation, linear systems, quadrature, RK4,
+//! - `numeric` (crate-private): roots, maximisation, linear systems, quadrature, RK4,
 //!   event location and interpolation, shared by every model.
 //! - [`fixtures`]: two vehicles in code, for tests and benchmarks.
 
@@ -24,7 +24,7 @@ pub mod adhesion;
 pub mod axle;
 pub mod braking;
 pub mod fixtures;
-pub mod numeric;
+pub(crate) mod numeric;
 pub mod performance;
 pub mod powertrain;
 pub mod resistance;

@@ -265,6 +265,7 @@ pub fn hermite(y0: f64, d0: f64, y1: f64, d1: f64, h: f64, s: f64) -> f64 {
 /// Piecewise-linear interpolation of the table `(xs, ys)` (`xs` strictly
 /// increasing) at `x`; `None` outside `[xs[0], xs[last]]` or for a table of
 /// fewer than two points. The segment is found by binary search.
+#[cfg(test)]
 pub fn linear(xs: &[f64], ys: &[f64], x: f64) -> Option<f64> {
     linear_with_hint(xs, ys, x, &AtomicUsize::new(0))
 }

@@ -13,7 +13,7 @@
 //!   acceleration is higher at the speed the engine sees; after a shift the
 //!   first gear from the one chosen upwards that runs at that speed is
 //!   engaged, and the run stalls only when none does;
-//! - the location of an event inside a step ([`first_event`]) and the
+//! - the location of an event inside a step (`numeric::first_event`) and the
 //!   landing of a step on a time event;
 //! - the speed is never negative: the vehicle does not roll backwards, in
 //!   a step or between samples;
@@ -147,7 +147,7 @@ pub trait Dynamics: Sized {
     }
     /// The speed of the first corner of the right-hand side the step from
     /// `s0` to `s1` crosses, if it crosses one: the event locator then homes
-    /// in on it (see [`first_event_guided`]). The default knows none.
+    /// in on it (see `numeric::first_event_guided`). The default knows none.
     fn corner(&self, _mode: Mode, _s0: &State<Self::W>, _s1: &State<Self::W>) -> Option<f64> {
         None
     }
