@@ -15,7 +15,7 @@
 //! `F_bf / F_b = (l_r + h (μ + f)) / L`, on every grade (Mannering eq. 2.30
 //! and 2.31 give the level-road form).
 
-use super::numeric::{gauss_legendre_5, rk4};
+use super::numeric::{integrate_with_breaks, rk4};
 use super::road::Road;
 use super::vehicle::Vehicle;
 use std::fmt;
@@ -257,38 +257,6 @@ fn debug_check(what: &'static str, value: f64, ok: bool) {
     debug_assert!(value.is_finite() && ok, "{what} out of range: {value}");
 }
 
-/// Adaptive Gauss–Legendre: a panel is accepted when it agrees with the sum
-/// of its two halves to `tol`, otherwise both halves are refined.
-fn adaptive(f: &impl Fn(f64) -> f64, a: f64, b: f64, whole: f64, tol: f64, depth: u32) -> f64 {
-    let m = 0.5 * (a + b);
-    let (left, right) = (gauss_legendre_5(f, a, m), gauss_legendre_5(f, m, b));
-    let halves = left + right;
-    if depth == 0 || (halves - whole).abs() <= tol || !halves.is_finite() {
-        return halves;
-    }
-    adaptive(f, a, m, left, 0.5 * tol, depth - 1) + adaptive(f, m, b, right, 0.5 * tol, depth - 1)
-}
-
-/// `∫_a^b f`, split at the interior points `breaks` (where `f` has a kink).
-fn integrate(f: impl Fn(f64) -> f64, a: f64, b: f64, breaks: &[f64]) -> f64 {
-    let mut pts = vec![a];
-    pts.extend(breaks.iter().copied().filter(|&x| x > a && x < b));
-    pts.push(b);
-    pts.windows(2)
-        .map(|w| {
-            let whole = gauss_legendre_5(&f, w[0], w[1]);
-            adaptive(
-                &f,
-                w[0],
-                w[1],
-                whole,
-                QUAD_TOL * whole.abs().max(f64::MIN_POSITIVE),
-                QUAD_DEPTH,
-            )
-        })
-        .sum()
-}
-
 /// Full braking at efficiency η_b on one road: the retarding force and the
 /// integrals over speed.
 struct FullBraking<'a> {
@@ -343,7 +311,7 @@ impl<'a> FullBraking<'a> {
         if from <= to {
             return Ok(0.0);
         }
-        let x = integrate(g, to, from, &self.breaks());
+        let x = integrate_with_breaks(g, to, from, &self.breaks(), QUAD_TOL, QUAD_DEPTH);
         if x.is_finite() && x >= 0.0 {
             Ok(x)
         } else {

@@ -104,6 +104,48 @@ pub fn gauss_legendre_5(f: &impl Fn(f64) -> f64, a: f64, b: f64) -> f64 {
     h * (w0 * f(c) + w1 * (f(c - h * x1) + f(c + h * x1)) + w2 * (f(c - h * x2) + f(c + h * x2)))
 }
 
+/// Adaptive five-point Gauss–Legendre: a panel is accepted when it agrees
+/// with the sum of its two halves to `tol`, otherwise both halves are
+/// refined, at most `depth` times.
+fn adaptive(f: &impl Fn(f64) -> f64, a: f64, b: f64, whole: f64, tol: f64, depth: u32) -> f64 {
+    let m = 0.5 * (a + b);
+    let (left, right) = (gauss_legendre_5(f, a, m), gauss_legendre_5(f, m, b));
+    let halves = left + right;
+    if depth == 0 || (halves - whole).abs() <= tol || !halves.is_finite() {
+        return halves;
+    }
+    adaptive(f, a, m, left, 0.5 * tol, depth - 1) + adaptive(f, m, b, right, 0.5 * tol, depth - 1)
+}
+
+/// `∫_a^b f` to the relative tolerance `rel_tol`, split at the interior
+/// points `breaks` (where `f` has a kink), each piece by adaptive
+/// Gauss–Legendre refined at most `depth` times.
+pub fn integrate_with_breaks(
+    f: impl Fn(f64) -> f64,
+    a: f64,
+    b: f64,
+    breaks: &[f64],
+    rel_tol: f64,
+    depth: u32,
+) -> f64 {
+    let mut pts = vec![a];
+    pts.extend(breaks.iter().copied().filter(|&x| x > a && x < b));
+    pts.push(b);
+    pts.windows(2)
+        .map(|w| {
+            let whole = gauss_legendre_5(&f, w[0], w[1]);
+            adaptive(
+                &f,
+                w[0],
+                w[1],
+                whole,
+                rel_tol * whole.abs().max(f64::MIN_POSITIVE),
+                depth,
+            )
+        })
+        .sum()
+}
+
 /// One classical fourth-order Runge–Kutta step of length `h` of
 /// `y' = f(t, y)` from `(t, y)`, with the first stage's slope `k1 = f(t, y)`
 /// given (a caller that already evaluated the model there passes it).
@@ -322,6 +364,20 @@ mod tests {
             (x - 0.3337).abs() < 1e-7 && (y - 5.0).abs() < 1e-12,
             "{x} {y}"
         );
+    }
+
+    #[test]
+    fn adaptive_quadrature_meets_its_tolerance_across_a_kink() {
+        // ∫_0^π sin = 2, which one five-point panel misses by ~1e-7.
+        let s = integrate_with_breaks(f64::sin, 0.0, std::f64::consts::PI, &[], 1e-13, 18);
+        assert!((s - 2.0).abs() < 1e-12, "{s}");
+        // |x − 1| over [0, 3] with its kink at 1: 1/2 + 2 = 2.5, exact once
+        // split there (each piece is linear).
+        let k = integrate_with_breaks(|x: f64| (x - 1.0).abs(), 0.0, 3.0, &[1.0, 7.0], 1e-13, 18);
+        assert!((k - 2.5).abs() < 1e-14, "{k}");
+        // √x on [0, 1] = 2/3: singular slope at 0, refined adaptively.
+        let r = integrate_with_breaks(f64::sqrt, 0.0, 1.0, &[], 1e-12, 30);
+        assert!((r - 2.0 / 3.0).abs() < 1e-10, "{r}");
     }
 
     #[test]
