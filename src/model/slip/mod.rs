@@ -568,8 +568,7 @@ impl Model {
     fn sample_at(&self, mode: Mode, s: &State, p: &Eval) -> SlipSample {
         let e = *p;
         let share = e.share;
-        let driven_spin =
-            (share > 0.0 && e.kf > self.peak_slip) || (share < 1.0 && e.kr > self.peak_slip);
+        let driven_spin = self.spinning(&e);
         let phase = phase(mode);
         SlipSample {
             base: AccelSample {
