@@ -818,15 +818,49 @@ fn check_gear(v: &Vehicle, plan: &Plan) -> Result<()> {
     Ok(())
 }
 
+/// The core's reason in the display units of `--units` (the core speaks
+/// SI, and km/h where it must print a speed).
+fn describe(e: &AccelError, u: UnitSystem) -> String {
+    let speed = |v: f64| {
+        format!(
+            "{:.1} {}",
+            Quantity::Speed.convert(v, u),
+            speed_unit_name(u)
+        )
+    };
+    match *e {
+        AccelError::HeldGearOutOfRange {
+            gear,
+            speed: v,
+            engine_rpm,
+        } => format!(
+            "gear {} cannot run at the start speed {}: the engine would turn {engine_rpm:.0} rpm, \
+             outside its usable range",
+            gear + 1,
+            speed(v)
+        ),
+        AccelError::NoGear { speed: v } => {
+            format!("no gear can run at the start speed {}", speed(v))
+        }
+        AccelError::NoAcceleration { speed: v, gear } => format!(
+            "the vehicle cannot accelerate from {} in gear {} (at or above its top speed on this road)",
+            speed(v),
+            gear + 1
+        ),
+        _ => e.to_string(),
+    }
+}
+
 /// An error of the core that is the user's to fix, with the option named.
-fn usage_of(e: &AccelError, v: &Vehicle) -> Error {
+fn usage_of(e: &AccelError, v: &Vehicle, u: UnitSystem) -> Error {
+    let text = describe(e, u);
     match e {
-        AccelError::HeldGearOutOfRange { .. } => usage("--gear", e),
-        AccelError::NoGear { .. } => usage("--from", e),
+        AccelError::HeldGearOutOfRange { .. } => usage("--gear", text),
+        AccelError::NoGear { .. } => usage("--from", text),
         AccelError::CannotMoveOff { .. }
         | AccelError::NoAcceleration { .. }
         | AccelError::InvalidVehicle
-        | AccelError::NonFinite { .. } => Error::Usage(format!("{}: {e}", v.name)),
+        | AccelError::NonFinite { .. } => Error::Usage(format!("{}: {text}", v.name)),
     }
 }
 
@@ -895,13 +929,17 @@ impl Plan {
 /// A run of the core, or why there is none when the vehicle cannot
 /// accelerate (a valid answer, see the module notes); any other error is
 /// the user's to fix.
-fn started<R>(r: Result<R, AccelError>, v: &Vehicle) -> Result<Result<R, AccelError>> {
+fn started<R>(
+    r: Result<R, AccelError>,
+    v: &Vehicle,
+    u: UnitSystem,
+) -> Result<Result<R, AccelError>> {
     match r {
         Ok(run) => Ok(Ok(run)),
         Err(e @ (AccelError::CannotMoveOff { .. } | AccelError::NoAcceleration { .. })) => {
             Ok(Err(e))
         }
-        Err(e) => Err(usage_of(&e, v)),
+        Err(e) => Err(usage_of(&e, v, u)),
     }
 }
 
@@ -952,7 +990,7 @@ fn time_series<S: RunSample, M: Dynamics<Sample = S>>(
     let mut notes = Vec::new();
     let (ending, samples, speed, distance) = match &run {
         Err(e) => {
-            notes.push(format!("{e}; there is no run"));
+            notes.push(format!("{}; there is no run", describe(e, u)));
             let ending = match e {
                 AccelError::CannotMoveOff { .. } => Ending::CannotMoveOff,
                 _ => Ending::NoAcceleration,
@@ -1033,7 +1071,7 @@ fn with_end<S: Copy>(mut rows: Vec<S>, end: S, time: impl Fn(&S) -> f64, every: 
 pub fn build(v: &Vehicle, road: &Road, plan: &Plan, u: UnitSystem) -> Result<AccelResult> {
     check_gear(v, plan)?;
     let v = &*with_split(v, plan.split);
-    let run = started(v.accelerate(road, &plan.run), v)?;
+    let run = started(v.accelerate(road, &plan.run), v, u)?;
     time_series(v, road, plan, u, run)
 }
 
@@ -1075,6 +1113,7 @@ pub fn build_slip(
     let run = started(
         v.accelerate_slip(road, &plan.run, &slip_options(plan, tyre)),
         v,
+        u,
     )?;
     let mut r = time_series(v, road, plan, u, run)?;
     r.tyre = Some(*tyre);
@@ -1096,7 +1135,7 @@ pub fn sweep(
     let shares = plan.sweep.as_deref().unwrap_or_default();
     let sw = v
         .split_sweep(road, &plan.run, &slip_options(plan, tyre), shares)
-        .map_err(|e| usage_of(&e, v))?;
+        .map_err(|e| usage_of(&e, v, u))?;
     let opts = &plan.run;
     let (timed_at, mark_label) = match (opts.distance_limit, plan.to) {
         (Some(d), _) => ("distance", Quantity::Distance.convert(d, u)),

@@ -507,3 +507,19 @@ fn distance_marks_can_be_chosen() {
         2
     );
 }
+
+#[test]
+fn the_core_s_reasons_speak_the_display_units() {
+    // 200 mph is beyond every gear of the generic car (top 181.5 km/h).
+    let r = vperf(&["accel", "generic-car", "--units", "us", "--from", "200"]);
+    assert_eq!(r.status, 2, "{}", r.stderr);
+    assert!(r.stderr.contains("start speed 200.0 mph"), "{}", r.stderr);
+    // 200 km/h is within 5th gear, above its top speed: the note says so
+    // in km/h.
+    let r = vperf(&["accel", "generic-car", "--from", "200"]);
+    assert!(
+        r.stderr.contains("accelerate from 200.0 km/h"),
+        "{}",
+        r.stderr
+    );
+}
