@@ -389,7 +389,7 @@ impl<M: Dynamics> Sim<'_, M> {
 
 /// Runs `model` from `s0` in `mode0` with the options `opts` and the fixed
 /// step `dt` (the model's), the shift time from the vehicle's transmission.
-pub fn run<M: Dynamics>(
+pub(crate) fn run<M: Dynamics>(
     model: M,
     opts: &AccelOptions,
     dt: f64,
