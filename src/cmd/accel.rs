@@ -48,7 +48,7 @@ use crate::model::surface::MagicFormula;
 use crate::model::vehicle::Drive;
 use crate::model::{Road, Vehicle};
 use crate::output::report::Summary;
-use crate::output::table::{Col, Column, Document, Exported, Tabular, Val};
+use crate::output::table::{Col, Column, Document, Tabular, Val};
 use crate::units::{Quantity, UnitSystem};
 use crate::{Error, Result};
 use serde_json::{json, Value};
@@ -148,13 +148,13 @@ pub fn run(args: &AccelArgs) -> Result<()> {
         let r = curves(v, &road, &plan, u)?;
         notes(&r.notes);
         let plot = || diagram::accel::curves_figure(&r, diagram::accel::default_mark(&r, u), &cond);
-        return emit(&Exported::new(&r, u), out, stem, Some(&plot));
+        return emit(&r, out, stem, Some(&plot));
     }
     if plan.tyre_model == TyreModel::QuasiStatic {
         let r = build(v, &road, &plan, u)?;
         notes(&r.notes);
         let plot = || diagram::accel::figure(&r, &cond);
-        return emit(&Exported::new(&r, u), out, stem, Some(&plot));
+        return emit(&r, out, stem, Some(&plot));
     }
     let tyre = tyre_curve(v, &c.road)?;
     let road = tyre.road(&road);
@@ -166,12 +166,12 @@ pub fn run(args: &AccelArgs) -> Result<()> {
         let r = sweep(v, &road, &plan, &tyre, u)?;
         notes(&r.notes);
         let plot = || diagram::accel::sweep_figure(&r, &cond);
-        emit(&Exported::new(&r, u), out, stem, Some(&plot))
+        emit(&r, out, stem, Some(&plot))
     } else {
         let r = build_slip(v, &road, &plan, &tyre, u)?;
         notes(&r.notes);
         let plot = || diagram::accel::figure(&r, &cond);
-        emit(&Exported::new(&r, u), out, stem, Some(&plot))
+        emit(&r, out, stem, Some(&plot))
     }
 }
 

@@ -11,7 +11,7 @@ use crate::model::braking::{
 };
 use crate::model::{Road, Vehicle};
 use crate::output::report::Summary;
-use crate::output::table::{Col, Column, Document, Exported, Tabular};
+use crate::output::table::{Col, Column, Document, Tabular};
 use crate::units::{Quantity, UnitSystem};
 use crate::{Error, Result};
 
@@ -29,12 +29,7 @@ pub fn run(args: &BrakeArgs) -> Result<()> {
     if args.curves {
         let result = curves(v, &road, &opts)?;
         let plot = || diagram::brake::figure(&result.summary, v, &road, true, &cond);
-        return emit(
-            &Exported::new(&result, u),
-            &c.out,
-            &loaded.stem,
-            Some(&plot),
-        );
+        return emit(&result, &c.out, &loaded.stem, Some(&plot));
     }
     let result = build(v, &road, &opts, super::step(&args.step, u), u)?;
     if !result.summary.can_stop() {
@@ -44,12 +39,7 @@ pub fn run(args: &BrakeArgs) -> Result<()> {
         );
     }
     let plot = || diagram::brake::figure(&result.summary, v, &road, false, &cond);
-    emit(
-        &Exported::new(&result, u),
-        &c.out,
-        &loaded.stem,
-        Some(&plot),
-    )
+    emit(&result, &c.out, &loaded.stem, Some(&plot))
 }
 
 /// The stop's options from the command line, checked.

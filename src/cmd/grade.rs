@@ -7,7 +7,7 @@ use crate::diagram;
 use crate::model::performance::{GearMaxGrade, Gradeability};
 use crate::model::{Road, Vehicle};
 use crate::output::report::Summary;
-use crate::output::table::{Col, Column, Document, Exported, Tabular};
+use crate::output::table::{Col, Column, Document, Tabular};
 use crate::units::{Quantity, UnitSystem};
 use crate::Result;
 
@@ -26,12 +26,7 @@ pub fn run(args: &GradeArgs) -> Result<()> {
     )?;
     let cond = super::conditions(&c.road, &road, c.out.units);
     let plot = || diagram::grade::figure(&result, &cond);
-    emit(
-        &Exported::new(&result, c.out.units),
-        &c.out,
-        &loaded.stem,
-        Some(&plot),
-    )
+    emit(&result, &c.out, &loaded.stem, Some(&plot))
 }
 
 /// The result of the grade command (SI; grades are fractions `G`).

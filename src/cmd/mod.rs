@@ -19,7 +19,7 @@ use crate::diagram::Conditions;
 use crate::model::surface::Surface;
 use crate::model::{Road, Vehicle};
 use crate::output::plot::{self, Figure};
-use crate::output::table::Output;
+use crate::output::table::{Document, Exported, Output};
 use crate::output::write;
 use crate::units::{Quantity, UnitSystem};
 use crate::vehicle::{self, Override};
@@ -171,16 +171,25 @@ pub fn conditions(args: &RoadArgs, road: &Road, units_out: UnitSystem) -> Condit
     }
 }
 
-/// Writes a command's result (a typed result as
-/// [`crate::output::table::Exported`]) as the output options ask: CSV or JSON to `-o` or
-/// standard output, the diagram to `--plot`, and in batch mode
+/// Writes a command's typed result in the units of `--units` as the
+/// output options ask: CSV or JSON to `-o` or standard output, the diagram to `--plot`, and in batch mode
 /// `<stem>-<command>.csv`, `.json` and `.png` into `--out-dir`.
 ///
 /// Every file is staged (written to a temporary sibling) before any is
 /// renamed into place, so a run that fails on one output (a plot folder
 /// that does not exist) leaves no file at all, and nothing on standard
 /// output either.
-pub fn emit(
+pub fn emit<D: Document>(
+    result: &D,
+    out: &OutputArgs,
+    stem: &str,
+    diagram: Option<DiagramFn<'_>>,
+) -> Result<()> {
+    emit_output(&Exported::new(result, out.units), out, stem, diagram)
+}
+
+/// [`emit`] of a result already bound to its units.
+fn emit_output(
     report: &dyn Output,
     out: &OutputArgs,
     stem: &str,

@@ -8,7 +8,7 @@ use crate::diagram;
 use crate::model::ssd::{self, SsdParams, SsdUnits};
 use crate::model::{Road, Vehicle};
 use crate::output::report::Summary;
-use crate::output::table::{Col, Column, Document, Exported, Tabular};
+use crate::output::table::{Col, Column, Document, Tabular};
 use crate::units::{Quantity, UnitSystem, MILE};
 use crate::Result;
 
@@ -31,7 +31,7 @@ pub fn run(args: &SsdArgs) -> Result<()> {
     let stem = loaded.as_ref().map_or("aashto", |l| l.stem.as_str());
     let cond = vehicle.map(|_| super::conditions(&args.road, &road, u));
     let plot = || diagram::ssd::figure(&result, u, cond.as_ref());
-    emit(&Exported::new(&result, u), &args.out, stem, Some(&plot))
+    emit(&result, &args.out, stem, Some(&plot))
 }
 
 /// AASHTO's parameters in the units of the table (a deceleration in m/s²,

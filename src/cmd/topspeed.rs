@@ -6,7 +6,7 @@ use crate::diagram;
 use crate::model::performance::GearTopSpeed;
 use crate::model::{Road, Vehicle};
 use crate::output::report::Summary;
-use crate::output::table::{Col, Column, Document, Exported, Tabular, Val};
+use crate::output::table::{Col, Column, Document, Tabular, Val};
 use crate::units::Quantity;
 use crate::Result;
 
@@ -23,12 +23,7 @@ pub fn run(args: &TopspeedArgs) -> Result<()> {
     }
     let cond = super::conditions(&c.road, &road, c.out.units);
     let plot = || diagram::topspeed::figure(&result, &loaded.vehicle, &road, &cond);
-    emit(
-        &Exported::new(&result, c.out.units),
-        &c.out,
-        &loaded.stem,
-        Some(&plot),
-    )
+    emit(&result, &c.out, &loaded.stem, Some(&plot))
 }
 
 /// The result of the topspeed command (SI).

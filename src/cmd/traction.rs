@@ -9,7 +9,7 @@ use crate::cli::TractionArgs;
 use crate::diagram;
 use crate::model::Vehicle;
 use crate::output::report::Summary;
-use crate::output::table::{Col, Column, Document, Exported, Tabular};
+use crate::output::table::{Col, Column, Document, Tabular};
 use crate::units::{Quantity, UnitSystem};
 use crate::Result;
 
@@ -27,12 +27,7 @@ pub fn run(args: &TractionArgs) -> Result<()> {
     )?;
     let cond = super::conditions(&c.road, &road, c.out.units);
     let plot = || diagram::traction::figure(&result, &loaded.vehicle, &road, &cond);
-    emit(
-        &Exported::new(&result, c.out.units),
-        &c.out,
-        &loaded.stem,
-        Some(&plot),
-    )
+    emit(&result, &c.out, &loaded.stem, Some(&plot))
 }
 
 /// The result of the traction command (SI).

@@ -19,7 +19,7 @@ use crate::model::tyre_fit::{
     fit_magic_formula, fit_magic_formula_with_slope, MfFit, MAX_ITERATIONS,
 };
 use crate::output::report::Summary;
-use crate::output::table::{Col, Column, Document, Exported, Tabular};
+use crate::output::table::{Col, Column, Document, Tabular};
 use crate::{Error, Result};
 use anyhow::Context;
 use std::path::Path;
@@ -28,7 +28,6 @@ use std::path::Path;
 const MAX_ROWS: f64 = 1e6;
 
 pub fn run(args: &TyreArgs) -> Result<()> {
-    let u = args.out.units;
     if let Some(path) = &args.fit {
         let data = read_points(path)?;
         let result = fit_report(&data, args.slope)?;
@@ -42,12 +41,7 @@ pub fn run(args: &TyreArgs) -> Result<()> {
             );
         }
         let plot = || diagram::tyre::fit_figure(&result);
-        return emit(
-            &Exported::new(&result, u),
-            &args.out,
-            "tyre-fit",
-            Some(&plot),
-        );
+        return emit(&result, &args.out, "tyre-fit", Some(&plot));
     }
     let loaded = match &args.vehicle {
         Some(v) => Some(load_with(v, &args.out.set)?),
@@ -79,7 +73,7 @@ pub fn run(args: &TyreArgs) -> Result<()> {
     let result = curve_report(&name, &curves, args.step)?;
     let stem = loaded.as_ref().map_or("tyre", |l| l.stem.as_str());
     let plot = || diagram::tyre::figure(&result);
-    emit(&Exported::new(&result, u), &args.out, stem, Some(&plot))
+    emit(&result, &args.out, stem, Some(&plot))
 }
 
 /// The result of `vperf tyre`: Magic Formula curves on a slip grid.
