@@ -6,16 +6,35 @@ use std::fs;
 use std::io::{self, BufWriter, Write};
 use std::path::{Path, PathBuf};
 
-/// The temporary sibling of `path` that is renamed into place: unique
-/// within the process too, so two outputs of one run never share one.
-fn temp_path(path: &Path) -> PathBuf {
-    static NEXT: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
-    let n = NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    path.with_file_name(format!(".{name}.{}.{n}.tmp", std::process::id()))
+/// A new temporary file beside `path`, renamed over it on commit. It is
+/// created exclusively (`O_EXCL`) under a random short name, so it never
+/// follows a link planted under a guessed name, never meets another
+/// writer's temporary file (another process, another PID namespace), and
+/// leaves room for a target name up to the file system's limit. Its mode
+/// is the one `File::create` gives (0666 less the umask), not 0600.
+fn temp_file(path: &Path) -> io::Result<tempfile::NamedTempFile> {
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    };
+    let mut b = tempfile::Builder::new();
+    b.prefix(".vperf-").suffix(".tmp");
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        b.permissions(fs::Permissions::from_mode(0o666));
+    }
+    b.tempfile_in(dir)
+        .map_err(|e| io::Error::new(e.kind(), strip_path(e)))
+}
+
+/// tempfile's error names the random temporary path; the user named the
+/// target, which the caller's message gives.
+fn strip_path(e: io::Error) -> io::Error {
+    match e.raw_os_error() {
+        Some(code) => io::Error::from_raw_os_error(code),
+        None => e,
+    }
 }
 
 /// Where an output really goes. A device, pipe or anything under `/dev`
@@ -50,13 +69,13 @@ fn resolve(path: &Path) -> (PathBuf, bool) {
 pub struct Staged {
     path: PathBuf,
     pending: Pending,
-    committed: bool,
 }
 
 /// Where a staged output waits.
 enum Pending {
-    /// A temporary sibling, renamed over the target on commit.
-    Temp(PathBuf),
+    /// A temporary sibling, renamed over the target on commit (removed when
+    /// dropped uncommitted).
+    Temp(tempfile::TempPath),
     /// The bytes, for a target that is not a regular file (`/dev/null`,
     /// `/dev/stdout`, a FIFO): renaming over it would replace the device
     /// with a file, so it is written in place on commit.
@@ -69,25 +88,15 @@ impl Staged {
         &self.path
     }
     /// Puts the output in place.
-    pub fn commit(mut self) -> io::Result<()> {
-        match &self.pending {
-            Pending::Temp(tmp) => fs::rename(tmp, &self.path)?,
+    pub fn commit(self) -> io::Result<()> {
+        match self.pending {
+            Pending::Temp(tmp) => tmp.persist(&self.path).map_err(|e| e.error)?,
             Pending::Direct(bytes) => fs::OpenOptions::new()
                 .append(true)
                 .open(&self.path)?
-                .write_all(bytes)?,
+                .write_all(&bytes)?,
         }
-        self.committed = true;
         Ok(())
-    }
-}
-
-impl Drop for Staged {
-    fn drop(&mut self) {
-        if let (false, Pending::Temp(tmp)) = (self.committed, &self.pending) {
-            // Best effort: the temporary file may already be gone.
-            let _ = fs::remove_file(tmp);
-        }
     }
 }
 
@@ -104,23 +113,21 @@ where
         return Ok(Staged {
             path,
             pending: Pending::Direct(bytes),
-            committed: false,
         });
     }
-    let tmp = temp_path(&path);
-    let staged = Staged {
-        path,
-        pending: Pending::Temp(tmp.clone()),
-        committed: false,
-    };
-    let mut w = BufWriter::new(fs::File::create(&tmp)?);
+    let (file, tmp) = temp_file(&path)?.into_parts();
+    let mut w = BufWriter::new(file);
+    // On an error here `tmp` is dropped, which removes the file.
     body(&mut w)?;
     // Flushed, not synced: the rename already guarantees that a reader sees
     // the old file or the whole new one, which is what a failed run must
     // not break; an fsync per file (guarding only against a power cut)
     // doubled the cost of a fleet run.
     w.into_inner().map_err(|e| e.into_error())?;
-    Ok(staged)
+    Ok(Staged {
+        path,
+        pending: Pending::Temp(tmp),
+    })
 }
 
 /// Writes `path` through `body`; on any error the temporary file is removed
@@ -217,6 +224,72 @@ mod tests {
         assert_eq!(fs::read(&a).unwrap(), b"a");
         assert_eq!(fs::read(&b).unwrap(), b"b");
         assert_eq!(fs::read_dir(&dir).unwrap().count(), 2);
+        fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn a_target_name_at_the_file_system_limit_can_be_written() {
+        // 255 bytes is ext4's and most file systems' limit; the temporary
+        // name is short and random, so it never pushes past it.
+        let dir = std::env::temp_dir().join(format!("vperf-long-{}", std::process::id()));
+        fs::create_dir_all(&dir).unwrap();
+        let p = dir.join(format!("{}.csv", "x".repeat(251)));
+        atomic(&p, |w| w.write_all(b"ok")).unwrap();
+        assert_eq!(fs::read(&p).unwrap(), b"ok");
+        fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn concurrent_writers_of_one_target_leave_exactly_one_complete_output() {
+        let dir = std::env::temp_dir().join(format!("vperf-race-{}", std::process::id()));
+        fs::create_dir_all(&dir).unwrap();
+        let p = dir.join("out.csv");
+        let bodies: Vec<Vec<u8>> = (0..8u8).map(|k| vec![b'a' + k; 200_000]).collect();
+        std::thread::scope(|s| {
+            for b in &bodies {
+                let p = &p;
+                s.spawn(move || atomic(p, |w| w.write_all(b)).unwrap());
+            }
+        });
+        let got = fs::read(&p).unwrap();
+        assert!(bodies.contains(&got), "a mix of outputs");
+        // No temporary file is left behind.
+        assert_eq!(fs::read_dir(&dir).unwrap().count(), 1);
+        fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn an_output_has_the_mode_a_created_file_has() {
+        use std::os::unix::fs::PermissionsExt;
+        let dir = std::env::temp_dir().join(format!("vperf-mode-{}", std::process::id()));
+        fs::create_dir_all(&dir).unwrap();
+        let (p, reference) = (dir.join("out.csv"), dir.join("reference"));
+        atomic(&p, |w| w.write_all(b"ok")).unwrap();
+        fs::File::create(&reference).unwrap();
+        let mode = |q: &Path| fs::metadata(q).unwrap().permissions().mode() & 0o777;
+        assert_eq!(mode(&p), mode(&reference));
+        fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn a_link_planted_beside_the_target_is_never_written_through() {
+        // Links under every name the old scheme would have used
+        // (`.NAME.PID.N.tmp`) point at a victim file, which must stay as it is.
+        let dir = std::env::temp_dir().join(format!("vperf-plant-{}", std::process::id()));
+        fs::create_dir_all(&dir).unwrap();
+        let victim = dir.join("victim.txt");
+        fs::write(&victim, b"precious").unwrap();
+        for n in 0..4 {
+            let name = format!(".planted.csv.{}.{n}.tmp", std::process::id());
+            std::os::unix::fs::symlink(&victim, dir.join(name)).unwrap();
+        }
+        let p = dir.join("planted.csv");
+        atomic(&p, |w| w.write_all(b"table")).unwrap();
+        assert_eq!(fs::read(&victim).unwrap(), b"precious");
+        assert!(fs::symlink_metadata(&p).unwrap().file_type().is_file());
+        assert_eq!(fs::read(&p).unwrap(), b"table");
         fs::remove_dir_all(&dir).unwrap();
     }
 }
