@@ -186,6 +186,7 @@ impl Override {
 /// torque-curve CSV named in it is read relative to the file's folder.
 pub fn load(path: &Path, overrides: &[Override]) -> Result<model::Vehicle, VehicleError> {
     let origin = path.display().to_string();
+    crate::output::write::note_input(path);
     let bytes = std::fs::read(path).map_err(|source| VehicleError::Io {
         message: format!("cannot read vehicle file {origin}"),
         source,

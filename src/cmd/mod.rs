@@ -233,6 +233,20 @@ fn emit_output(
             plots.push(png);
         }
     }
+    // An output that is one of the run's own input files (the vehicle
+    // file, its torque curve, a fit's data; also through a link) would
+    // destroy it: refused before anything is written.
+    let to_file: Option<&PathBuf> = out.output.as_ref().filter(|p| p.as_os_str() != "-");
+    let tables: Vec<PathBuf> = match &batch {
+        Some(base) => vec![with_ext(base, "csv"), with_ext(base, "json")],
+        None => to_file.cloned().into_iter().collect(),
+    };
+    if let Some(p) = plots.iter().chain(&tables).find(|p| write::is_input(p)) {
+        usage!(
+            "{}: is an input of this run; expected an output file that is not read by it",
+            p.display()
+        );
+    }
     let mut staged = Vec::new();
     if let Some(first) = plots.first() {
         let Some(build) = diagram else {
@@ -257,7 +271,6 @@ fn emit_output(
             report.write_csv(w)
         }
     };
-    let to_file: Option<&PathBuf> = out.output.as_ref().filter(|p| p.as_os_str() != "-");
     if let Some(base) = &batch {
         let csv = with_ext(base, "csv");
         staged.push(

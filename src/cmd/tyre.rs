@@ -232,6 +232,7 @@ pub fn fit_report(data: &[(f64, f64)], slope: Option<f64>) -> Result<TyreFit> {
 /// `slip` (or `kappa`) and `mu` (case-insensitive, any order, other columns
 /// ignored).
 pub fn read_points(path: &Path) -> Result<Vec<(f64, f64)>> {
+    crate::output::write::note_input(path);
     let text = std::fs::read_to_string(path)
         .with_context(|| format!("cannot read the fit data {}", path.display()))?;
     parse_points(&text, &path.display().to_string())

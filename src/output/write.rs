@@ -37,6 +37,41 @@ fn strip_path(e: io::Error) -> io::Error {
     }
 }
 
+/// The files this run has read, by device and inode, so that no output
+/// replaces one (`vperf traction car.toml -o car.toml`, also through a
+/// link or another name of the same file).
+static INPUTS: std::sync::Mutex<Vec<(u64, u64)>> = std::sync::Mutex::new(Vec::new());
+
+/// The identity of the file at `path` (links followed), where the system
+/// has one.
+fn identity(path: &Path) -> Option<(u64, u64)> {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::MetadataExt;
+        fs::metadata(path).ok().map(|m| (m.dev(), m.ino()))
+    }
+    #[cfg(not(unix))]
+    {
+        let _ = path;
+        None
+    }
+}
+
+/// Records `path` as an input of this run (call it for every file read).
+pub fn note_input(path: &Path) {
+    if let (Some(id), Ok(mut inputs)) = (identity(path), INPUTS.lock()) {
+        inputs.push(id);
+    }
+}
+
+/// Whether `path` is a file this run has read.
+pub fn is_input(path: &Path) -> bool {
+    match (identity(path), INPUTS.lock()) {
+        (Some(id), Ok(inputs)) => inputs.contains(&id),
+        _ => false,
+    }
+}
+
 /// Where an output really goes. A device, pipe or anything under `/dev`
 /// or `/proc` (`/dev/stdout` is a link to `/proc/self/fd/1`, which may be
 /// a redirected file) is written in place, appending, since renaming over

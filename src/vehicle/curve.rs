@@ -156,6 +156,7 @@ fn csv_file<'a>(ctx: &Ctx, file: &'a str, path: &str) -> Result<Vec<Point<'a>>, 
         ));
     };
     let full = base.join(file);
+    crate::output::write::note_input(&full);
     let bytes = std::fs::read(&full).map_err(|source| VehicleError::Io {
         message: format!(
             "{}: {path}: cannot read torque curve {}",

@@ -130,3 +130,54 @@ fn set_overrides_are_validated_like_the_file() {
     assert_eq!(short.status, 0, "{}", short.stderr);
     assert_ne!(base.stdout, short.stdout);
 }
+
+#[test]
+fn an_output_that_is_an_input_of_the_run_is_refused_and_the_input_kept() {
+    let dir = scratch("output-is-input");
+    let curve = dir.join("curve.csv");
+    std::fs::write(
+        &curve,
+        "rpm,torque\n1000,110\n2000,140\n3500,160\n5000,150\n6000,132\n",
+    )
+    .unwrap();
+    let text = edited(
+        "torque_curve = [[1000, 110], [2000, 140], [3500, 160], [5000, 150], [6000, 132]]",
+        "torque_curve = \"curve.csv\"",
+    );
+    let car = dir.join("car.toml");
+    std::fs::write(&car, &text).unwrap();
+    let link = dir.join("link.csv");
+    #[cfg(unix)]
+    std::os::unix::fs::symlink(&car, &link).unwrap();
+    let car_s = car.to_str().unwrap();
+    let mut targets = vec![car.clone(), curve.clone()];
+    if cfg!(unix) {
+        targets.push(link.clone());
+    }
+    for target in &targets {
+        let r = vperf(&["traction", car_s, "-o", target.to_str().unwrap()]);
+        assert_eq!(r.status, 2, "{target:?}: {}", r.stderr);
+        assert!(r.stderr.contains("is an input of this run"), "{}", r.stderr);
+        assert_eq!(r.stderr.lines().count(), 1, "{}", r.stderr);
+    }
+    assert_eq!(std::fs::read_to_string(&car).unwrap(), text);
+    assert!(std::fs::read_to_string(&curve)
+        .unwrap()
+        .starts_with("rpm,torque\n1000,110"));
+    // The fit's data file likewise; another name in the folder is fine.
+    let data = dir.join("points.csv");
+    std::fs::write(
+        &data,
+        "slip,mu\n0,0\n0.05,0.6\n0.1,0.9\n0.2,1.0\n0.5,0.9\n1,0.8\n",
+    )
+    .unwrap();
+    let d = data.to_str().unwrap();
+    let r = vperf(&["tyre", "--fit", d, "-o", d]);
+    assert_eq!(r.status, 2, "{}", r.stderr);
+    let out = dir.join("out.csv");
+    let r = vperf(&["traction", car_s, "-o", out.to_str().unwrap()]);
+    assert_eq!(r.status, 0, "{}", r.stderr);
+    // Only the inputs, the link and the one output are there.
+    let names = std::fs::read_dir(&dir).unwrap().count();
+    assert_eq!(names, 4 + usize::from(cfg!(unix)), "a file left behind");
+}
