@@ -286,6 +286,10 @@ fn emit_output(
         staged
             .push(write::stage(p, body).with_context(|| format!("cannot write {}", p.display()))?);
     }
+    // Devices and pipes first: their write is the commit that can fail
+    // for the bytes (`-o /dev/full`), and then no file has been renamed
+    // into place yet; a rename of a complete temporary file rarely fails.
+    staged.sort_by_key(|s| !s.is_direct());
     for s in staged {
         let path = s.path().to_path_buf();
         s.commit()

@@ -122,6 +122,11 @@ impl Staged {
     pub fn path(&self) -> &Path {
         &self.path
     }
+    /// Whether the output goes to a device or pipe, written on commit (and
+    /// so the commit that can fail for its content, e.g. `/dev/full`).
+    pub fn is_direct(&self) -> bool {
+        matches!(self.pending, Pending::Direct(_))
+    }
     /// Puts the output in place.
     pub fn commit(self) -> io::Result<()> {
         match self.pending {

@@ -181,3 +181,27 @@ fn an_output_that_is_an_input_of_the_run_is_refused_and_the_input_kept() {
     let names = std::fs::read_dir(&dir).unwrap().count();
     assert_eq!(names, 4 + usize::from(cfg!(unix)), "a file left behind");
 }
+
+#[cfg(target_os = "linux")]
+#[test]
+fn a_device_that_refuses_the_table_leaves_no_plot_behind() {
+    // /dev/full takes no bytes: the run fails, and the PNG staged beside
+    // it is not renamed into place either.
+    let dir = scratch("dev-full");
+    let png = dir.join("p.png");
+    let r = vperf(&[
+        "traction",
+        "generic-car",
+        "--plot",
+        png.to_str().unwrap(),
+        "-o",
+        "/dev/full",
+    ]);
+    assert_eq!(r.status, 1, "{}", r.stderr);
+    assert!(r.stderr.contains("/dev/full"), "{}", r.stderr);
+    assert_eq!(
+        std::fs::read_dir(&dir).unwrap().count(),
+        0,
+        "a file left behind"
+    );
+}
