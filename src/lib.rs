@@ -32,6 +32,7 @@ pub(crate) mod cmd;
 pub(crate) mod csvdiff;
 pub(crate) mod diagram;
 pub mod examples;
+pub mod input;
 pub mod model;
 pub(crate) mod output;
 pub mod units;

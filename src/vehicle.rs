@@ -59,6 +59,12 @@ pub enum VehicleError {
         /// The I/O error.
         source: std::io::Error,
     },
+    /// The vehicle file, a torque-curve file it names, or standard input is
+    /// larger than [`crate::input::MAX_INPUT_BYTES`].
+    TooLarge {
+        /// What was read (`vehicle file car.toml`).
+        what: String,
+    },
     /// The file is not UTF-8 text.
     NotUtf8 {
         /// Where the first invalid byte is.
@@ -119,6 +125,11 @@ impl fmt::Display for VehicleError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             VehicleError::Io { message, source } => write!(f, "{message}: {source}"),
+            VehicleError::TooLarge { what } => write!(
+                f,
+                "{what}: larger than {}; expected a vehicle file or curve of at most that size",
+                crate::input::LIMIT_TEXT
+            ),
             VehicleError::NotUtf8 { at } => {
                 write!(f, "{at}: the file is not UTF-8 text (save it as UTF-8)")
             }
@@ -187,24 +198,15 @@ impl Override {
 pub fn load(path: &Path, overrides: &[Override]) -> Result<model::Vehicle, VehicleError> {
     let origin = path.display().to_string();
     crate::output::write::note_input(path);
-    let bytes = std::fs::read(path).map_err(|source| VehicleError::Io {
-        message: format!("cannot read vehicle file {origin}"),
-        source,
+    let bytes = crate::input::read_file(path).map_err(|e| match e {
+        crate::input::ReadError::Io(source) => VehicleError::Io {
+            message: format!("cannot read vehicle file {origin}"),
+            source,
+        },
+        crate::input::ReadError::TooLarge => VehicleError::TooLarge {
+            what: format!("vehicle file {origin}"),
+        },
     })?;
-    let text = match String::from_utf8(bytes) {
-        Ok(t) => t,
-        Err(e) => {
-            let bad = e.utf8_error().valid_up_to();
-            let line = 1 + e.as_bytes()[..bad].iter().filter(|&&b| b == b'\n').count();
-            return Err(VehicleError::NotUtf8 {
-                at: Location {
-                    origin,
-                    line: Some(line),
-                    set_key: None,
-                },
-            });
-        }
-    };
     let base = path.parent().map(|p| {
         if p.as_os_str().is_empty() {
             Path::new(".")
@@ -212,7 +214,48 @@ pub fn load(path: &Path, overrides: &[Override]) -> Result<model::Vehicle, Vehic
             p
         }
     });
-    parse(&text, &origin, base, overrides)
+    parse_bytes(bytes, &origin, base, overrides)
+}
+
+/// Reads a vehicle from standard input (`-`), at most
+/// [`crate::input::MAX_INPUT_BYTES`], by the same rules as a file: no
+/// folder, so a torque curve must be inline.
+pub fn load_stdin(overrides: &[Override]) -> Result<model::Vehicle, VehicleError> {
+    let origin = "<stdin>";
+    let bytes = crate::input::read_limited(std::io::stdin().lock()).map_err(|e| match e {
+        crate::input::ReadError::Io(source) => VehicleError::Io {
+            message: "cannot read the vehicle from standard input".into(),
+            source,
+        },
+        crate::input::ReadError::TooLarge => VehicleError::TooLarge {
+            what: "standard input".into(),
+        },
+    })?;
+    parse_bytes(bytes, origin, None, overrides)
+}
+
+/// [`parse`] of bytes that must be UTF-8 text.
+fn parse_bytes(
+    bytes: Vec<u8>,
+    origin: &str,
+    base_dir: Option<&Path>,
+    overrides: &[Override],
+) -> Result<model::Vehicle, VehicleError> {
+    let text = match String::from_utf8(bytes) {
+        Ok(t) => t,
+        Err(e) => {
+            let bad = e.utf8_error().valid_up_to();
+            let line = 1 + e.as_bytes()[..bad].iter().filter(|&&b| b == b'\n').count();
+            return Err(VehicleError::NotUtf8 {
+                at: Location {
+                    origin: origin.to_string(),
+                    line: Some(line),
+                    set_key: None,
+                },
+            });
+        }
+    };
+    parse(&text, origin, base_dir, overrides)
 }
 
 /// Reads and checks vehicle-file `text`; `origin` names it in messages.

@@ -25,7 +25,6 @@ use crate::units::{Quantity, UnitSystem};
 use crate::vehicle::{self, Override};
 use crate::Result;
 use anyhow::{anyhow, Context};
-use std::io::Read;
 use std::path::{Path, PathBuf};
 
 /// The vehicle of a run and the stem its batch outputs are named by.
@@ -44,11 +43,7 @@ pub fn load_vehicle(arg: &str, out: &OutputArgs) -> Result<Loaded> {
 pub fn load_with(arg: &str, overrides: &[Override]) -> Result<Loaded> {
     let path = Path::new(arg);
     if arg == "-" {
-        let mut text = String::new();
-        std::io::stdin()
-            .read_to_string(&mut text)
-            .context("cannot read the vehicle from standard input")?;
-        let vehicle = vehicle::parse(&text, "<stdin>", None, overrides)?;
+        let vehicle = vehicle::load_stdin(overrides)?;
         return Ok(Loaded {
             vehicle,
             stem: "stdin".into(),

@@ -21,7 +21,6 @@ use crate::model::tyre_fit::{
 use crate::output::report::Summary;
 use crate::output::table::{Col, Column, Document, Tabular};
 use crate::{Error, Result};
-use anyhow::Context;
 use std::path::Path;
 
 /// Most rows of the curve table.
@@ -233,8 +232,22 @@ pub fn fit_report(data: &[(f64, f64)], slope: Option<f64>) -> Result<TyreFit> {
 /// ignored).
 pub fn read_points(path: &Path) -> Result<Vec<(f64, f64)>> {
     crate::output::write::note_input(path);
-    let text = std::fs::read_to_string(path)
-        .with_context(|| format!("cannot read the fit data {}", path.display()))?;
+    let shown = path.display();
+    let bytes = match crate::input::read_file(path) {
+        Ok(b) => b,
+        Err(crate::input::ReadError::Io(e)) => {
+            return Err(anyhow::Error::new(e)
+                .context(format!("cannot read the fit data {shown}"))
+                .into())
+        }
+        Err(crate::input::ReadError::TooLarge) => usage!(
+            "{shown}: larger than {}; expected fit data of at most that size",
+            crate::input::LIMIT_TEXT
+        ),
+    };
+    let Ok(text) = String::from_utf8(bytes) else {
+        usage!("{shown}: the fit data is not UTF-8 text (save it as UTF-8)");
+    };
     parse_points(&text, &path.display().to_string())
 }
 

@@ -157,13 +157,18 @@ fn csv_file<'a>(ctx: &Ctx, file: &'a str, path: &str) -> Result<Vec<Point<'a>>, 
     };
     let full = base.join(file);
     crate::output::write::note_input(&full);
-    let bytes = std::fs::read(&full).map_err(|source| VehicleError::Io {
-        message: format!(
-            "{}: {path}: cannot read torque curve {}",
-            ctx.at(path),
-            full.display()
-        ),
-        source,
+    let bytes = crate::input::read_file(&full).map_err(|e| match e {
+        crate::input::ReadError::Io(source) => VehicleError::Io {
+            message: format!(
+                "{}: {path}: cannot read torque curve {}",
+                ctx.at(path),
+                full.display()
+            ),
+            source,
+        },
+        crate::input::ReadError::TooLarge => VehicleError::TooLarge {
+            what: format!("{}: {path}: torque curve {}", ctx.at(path), full.display()),
+        },
     })?;
     let mut reader = csv::ReaderBuilder::new()
         .has_headers(false)

@@ -205,3 +205,83 @@ fn a_device_that_refuses_the_table_leaves_no_plot_behind() {
         "a file left behind"
     );
 }
+
+/// Runs vperf with `input` on standard input.
+fn with_stdin(args: &[&str], input: &[u8]) -> crate::common::Run {
+    use std::io::Write;
+    use std::process::{Command, Stdio};
+    let mut child = Command::new(env!("CARGO_BIN_EXE_vperf"))
+        .args(args)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    // vperf may stop reading at its limit and exit: a broken pipe here is fine.
+    let _ = child.stdin.take().unwrap().write_all(input);
+    let out = child.wait_with_output().unwrap();
+    crate::common::Run {
+        status: out.status.code().unwrap_or(-1),
+        stdout: String::from_utf8_lossy(&out.stdout).into_owned(),
+        stderr: String::from_utf8_lossy(&out.stderr).into_owned(),
+    }
+}
+
+#[test]
+fn inputs_larger_than_the_limit_are_refused_without_being_read_whole() {
+    let dir = scratch("too-large");
+    // 5 MB of spaces: valid TOML-ish text, but over the 4 MiB limit.
+    let big = dir.join("big.toml");
+    std::fs::write(&big, vec![b' '; 5_000_000]).unwrap();
+    let r = vperf(&["check", big.to_str().unwrap()]);
+    assert_eq!(r.status, 2, "{}", r.stderr);
+    assert!(r.stderr.contains("larger than 4 MiB"), "{}", r.stderr);
+    let r = with_stdin(&["check", "-"], &vec![0u8; 5_000_000]);
+    assert_eq!(r.status, 2, "{}", r.stderr);
+    assert!(
+        r.stderr.contains("standard input: larger than 4 MiB"),
+        "{}",
+        r.stderr
+    );
+    #[cfg(target_os = "linux")]
+    {
+        let r = vperf(&["check", "/dev/zero"]);
+        assert_eq!(r.status, 2, "{}", r.stderr);
+        let big_curve = dir.join("car.toml");
+        std::fs::write(
+            &big_curve,
+            edited(
+                "torque_curve = [[1000, 110], [2000, 140], [3500, 160], [5000, 150], [6000, 132]]",
+                "torque_curve = \"/dev/zero\"",
+            ),
+        )
+        .unwrap();
+        let r = vperf(&["check", big_curve.to_str().unwrap()]);
+        assert_eq!(r.status, 2, "{}", r.stderr);
+        assert!(
+            r.stderr.contains("torque curve /dev/zero: larger than"),
+            "{}",
+            r.stderr
+        );
+    }
+}
+
+#[test]
+fn text_that_is_not_utf8_is_an_invalid_input_from_a_file_or_standard_input() {
+    let text = vperf::examples::find("generic-car").unwrap().text;
+    let mut bytes = text.as_bytes().to_vec();
+    bytes.extend_from_slice(b"\n# \xff\n");
+    let r = with_stdin(&["check", "-"], &bytes);
+    assert_eq!(r.status, 2, "{}", r.stderr);
+    assert!(
+        r.stderr.contains("<stdin>:") && r.stderr.contains("not UTF-8"),
+        "{}",
+        r.stderr
+    );
+    let dir = scratch("not-utf8-fit");
+    let data = dir.join("fit.csv");
+    std::fs::write(&data, b"slip,mu\n0,0\n0.1,\xff\n").unwrap();
+    let r = vperf(&["tyre", "--fit", data.to_str().unwrap()]);
+    assert_eq!(r.status, 2, "{}", r.stderr);
+    assert!(r.stderr.contains("not UTF-8"), "{}", r.stderr);
+}
