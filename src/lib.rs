@@ -6,6 +6,7 @@
 //! - [`model`]: the physics core, pure functions on SI values.
 //! - [`vehicle`] and [`units`]: the TOML vehicle file and unit strings.
 //! - [`examples`]: the bundled example vehicles.
+//! - [`input`]: the size limit of every input file.
 //! - [`error`]: the error of a run and its exit status.
 //! - [`main`]: the whole `vperf` command line, as the binary runs it.
 //!

@@ -218,3 +218,21 @@ fn brake_bad_options_are_exit_2() {
         assert!(r.stdout.is_empty());
     }
 }
+
+#[test]
+fn a_long_grade_list_is_accepted_and_a_repeated_grade_refused() {
+    // 2,000 grades: one column each (the duplicate check is linear in the
+    // list, not a comparison of every pair).
+    let list: Vec<String> = (0..2000).map(|g| format!("{}", g as f64 / 100.0)).collect();
+    let r = vperf(&["ssd", "--grades", &list.join(",")]);
+    assert_eq!(r.status, 0, "{}", r.stderr);
+    let header = r.stdout.lines().next().unwrap();
+    assert_eq!(header.matches("pct").count(), 2000, "{header:.200}");
+    let r = vperf(&["ssd", "--grades", "3,-2,3.001"]);
+    assert_eq!(r.status, 2);
+    assert!(
+        r.stderr.contains("the grade 3 % is given twice"),
+        "{}",
+        r.stderr
+    );
+}
