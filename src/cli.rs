@@ -506,7 +506,9 @@ const SHARE: Bounds = Bounds::between(
     false,
     "a front torque share in [0, 1] (0 = RWD, 1 = FWD)",
 );
-const DELAY: Bounds = Bounds::non_negative("a time of zero or more");
+/// A driver's reaction or a brake's build-up: beyond a minute the stop is
+/// no longer a stop, and the numbers only grow.
+const DELAY: Bounds = Bounds::between(0.0, false, 60.0, false, "a time from 0 to 60 s");
 const EFFICIENCY: Bounds = Bounds::between(0.0, true, 1.0, false, "a value in (0, 1]");
 const DECEL: Bounds = Bounds::positive("a positive deceleration");
 const SLIP_STEP: Bounds = Bounds::between(

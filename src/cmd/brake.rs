@@ -42,10 +42,24 @@ pub fn run(args: &BrakeArgs) -> Result<()> {
     emit(&result, &c.out, &loaded.stem, Some(&plot))
 }
 
+/// The fastest stop `brake` computes: 500 km/h, beyond any road vehicle
+/// (the table has a row per speed step up to it, so the bound is also the
+/// bound on the work).
+const MAX_FROM: f64 = 500.0 / 3.6;
+
 /// The stop's options from the command line, checked.
 pub fn options(args: &BrakeArgs, u: UnitSystem) -> Result<BrakeOptions> {
     // Each value is checked when read; what is left is how they go together.
     let (from, to) = (args.from.si(u), args.to.si(u));
+    if from > MAX_FROM {
+        usage!(
+            "--from: expected a speed of at most {} {}, found {} {}",
+            Quantity::Speed.convert(MAX_FROM, u).round(),
+            Quantity::Speed.label(u),
+            args.from.display(u),
+            Quantity::Speed.label(u)
+        );
+    }
     if to >= from {
         usage!(
             "--from/--to: expected 0 <= to < from, found from {} and to {} {}",

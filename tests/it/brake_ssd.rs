@@ -236,3 +236,31 @@ fn a_long_grade_list_is_accepted_and_a_repeated_grade_refused() {
         r.stderr
     );
 }
+
+#[test]
+fn a_stop_beyond_any_road_vehicle_is_refused_up_front() {
+    // --from bounds the work (a row per speed step up to it): 500 km/h at
+    // most, in the units of --units; delays at most a minute.
+    for (args, needle) in [
+        (vec!["--from=1e6"], "at most 500 km/h"),
+        (vec!["--units", "us", "--from", "400"], "at most 311 mph"),
+        (vec!["--reaction-time", "1e300"], "from 0 to 60 s"),
+        (vec!["--build-up-time", "61"], "from 0 to 60 s"),
+    ] {
+        let mut a = vec!["brake", "generic-car"];
+        a.extend(&args);
+        let r = vperf(&a);
+        assert_eq!(r.status, 2, "{args:?}: {}", r.stderr);
+        assert!(r.stderr.contains(needle), "{args:?}: {}", r.stderr);
+        assert!(r.stdout.is_empty());
+    }
+    let r = vperf(&[
+        "brake",
+        "generic-car",
+        "--from",
+        "500",
+        "--build-up-time",
+        "0.5",
+    ]);
+    assert_eq!(r.status, 0, "{}", r.stderr);
+}
