@@ -455,7 +455,16 @@ pub fn one_line(e: &clap::Error) -> Option<String> {
     ) {
         return None;
     }
-    let text = e.render().to_string();
+    // The value as the user typed it may hold a newline or run to any
+    // length: quoted, so the message stays one line of bounded length.
+    let mut text = e.render().to_string();
+    if let Some(clap::error::ContextValue::String(raw)) =
+        e.get(clap::error::ContextKind::InvalidValue)
+    {
+        if !raw.is_empty() {
+            text = text.replace(raw.as_str(), &crate::error::quoted(raw));
+        }
+    }
     let mut lines = text.lines().map(str::trim).filter(|l| !l.is_empty());
     let mut out = lines.next()?.trim_start_matches("error: ").to_string();
     for l in lines {

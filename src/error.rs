@@ -71,6 +71,28 @@ impl From<anyhow::Error> for Error {
     }
 }
 
+/// Text the user gave (a value, a file name, a `--set` argument) as it
+/// appears in a message: control characters escaped, so a message stays
+/// one line, and at most [`QUOTE_CHARS`] characters, the rest elided.
+pub fn quoted(text: &str) -> String {
+    let mut out = String::new();
+    for (n, c) in text.chars().enumerate() {
+        if n == QUOTE_CHARS {
+            out.push('…');
+            break;
+        }
+        if c.is_control() {
+            out.extend(c.escape_default());
+        } else {
+            out.push(c);
+        }
+    }
+    out
+}
+
+/// How much of a user's text a message quotes.
+pub const QUOTE_CHARS: usize = 60;
+
 /// `return Err(Error::Usage(..))` with a formatted message (crate-local:
 /// `#[macro_use]` on this module puts it in scope of the modules after it).
 macro_rules! usage {
@@ -81,6 +103,17 @@ macro_rules! usage {
 mod tests {
     use super::*;
     use anyhow::Context;
+
+    #[test]
+    fn user_text_is_quoted_on_one_line_and_at_most_60_characters() {
+        assert_eq!(quoted("1400 kg"), "1400 kg");
+        assert_eq!(quoted("1\n2\t3"), "1\\n2\\t3");
+        let long = "é".repeat(100);
+        let q = quoted(&long);
+        assert_eq!(q.chars().count(), QUOTE_CHARS + 1);
+        assert!(q.ends_with('…'));
+        assert_eq!(quoted(&"x".repeat(60)), "x".repeat(60));
+    }
 
     #[test]
     fn each_kind_has_its_exit_status() {

@@ -134,7 +134,9 @@ impl fmt::Display for VehicleError {
                 write!(f, "{at}: the file is not UTF-8 text (save it as UTF-8)")
             }
             VehicleError::NotToml { at, message } => write!(f, "{at}: not valid TOML: {message}"),
-            VehicleError::BadOverride { text, message } => write!(f, "--set {text}: {message}"),
+            VehicleError::BadOverride { text, message } => {
+                write!(f, "--set {}: {message}", crate::error::quoted(text))
+            }
             VehicleError::Invalid { at, path, message } => {
                 if path.is_empty() || at.set_key.as_deref() == Some(path.as_str()) {
                     write!(f, "{at}: {message}")

@@ -51,7 +51,8 @@ pub fn load_with(arg: &str, overrides: &[Override]) -> Result<Loaded> {
     }
     if path.is_dir() {
         usage!(
-            "{arg}: is a folder; expected a vehicle file (TOML) or the name of a bundled example"
+            "{}: is a folder; expected a vehicle file (TOML) or the name of a bundled example",
+            crate::error::quoted(arg)
         );
     }
     if path.exists() {
@@ -70,7 +71,8 @@ pub fn load_with(arg: &str, overrides: &[Override]) -> Result<Loaded> {
         });
     }
     usage!(
-        "{arg}: no such vehicle file, and no bundled example of that name (`vperf examples` lists them: {})",
+        "{}: no such vehicle file, and no bundled example of that name (`vperf examples` lists them: {})",
+        crate::error::quoted(arg),
         crate::examples::names().join(", ")
     )
 }

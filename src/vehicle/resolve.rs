@@ -65,7 +65,7 @@ impl Bound {
 /// A TOML value as the user wrote it, for "found ..." in messages.
 pub(crate) fn describe(v: &Value) -> String {
     match v {
-        Value::String(s) => format!("\"{s}\""),
+        Value::String(s) => format!("\"{}\"", crate::error::quoted(s)),
         Value::Integer(i) => i.to_string(),
         Value::Float(f) if f.is_nan() => "nan".into(),
         Value::Float(f) if f.is_infinite() => if *f > 0.0 { "inf" } else { "-inf" }.into(),
@@ -152,7 +152,13 @@ impl Ctx<'_> {
                 ))
             }
             Value::String(s) => units::parse_quantity(s, kind).map_err(|e| {
-                self.invalid(path, format!("expected {expected}, found \"{s}\" ({e})"))
+                self.invalid(
+                    path,
+                    format!(
+                        "expected {expected}, found \"{}\" ({e})",
+                        crate::error::quoted(s)
+                    ),
+                )
             })?,
             other => {
                 return Err(self.invalid(
@@ -444,7 +450,7 @@ fn tyres_table(ctx: &Ctx, t: &schema::Tyres) -> Result<Tyres, VehicleError> {
             let expected = "an ISO tyre size such as \"195/65R15\", \"P225/60R15\" or \"225/45 ZR17 94W\"";
             match size {
                 Value::String(s) => TyreSize::parse(s)
-                    .ok_or_else(|| ctx.invalid("tyres.size", format!("expected {expected}, found \"{s}\"")))?
+                    .ok_or_else(|| ctx.invalid("tyres.size", format!("expected {expected}, found \"{}\"", crate::error::quoted(s))))?
                     .unloaded_radius(),
                 other => return Err(ctx.invalid("tyres.size", format!("expected {expected}, found {}", describe(other)))),
             }
@@ -555,8 +561,15 @@ fn torque_unit(ctx: &Ctx, v: &Option<Value>, path: &str) -> Result<f64, VehicleE
     let expected = "a torque unit such as \"N m\" or \"lbf ft\"";
     match ctx.string(v, path, expected)? {
         None => Ok(1.0),
-        Some(u) => units::unit_factor(u, Kind::Torque)
-            .map_err(|e| ctx.invalid(path, format!("expected {expected}, found \"{u}\" ({e})"))),
+        Some(u) => units::unit_factor(u, Kind::Torque).map_err(|e| {
+            ctx.invalid(
+                path,
+                format!(
+                    "expected {expected}, found \"{}\" ({e})",
+                    crate::error::quoted(u)
+                ),
+            )
+        }),
     }
 }
 

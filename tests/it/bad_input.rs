@@ -285,3 +285,30 @@ fn text_that_is_not_utf8_is_an_invalid_input_from_a_file_or_standard_input() {
     assert_eq!(r.status, 2, "{}", r.stderr);
     assert!(r.stderr.contains("not UTF-8"), "{}", r.stderr);
 }
+
+#[test]
+fn a_users_text_is_quoted_on_one_line_and_at_most_60_characters() {
+    let long = "a".repeat(300);
+    for args in [
+        vec![
+            "check".to_string(),
+            "generic-car".into(),
+            "--set".into(),
+            format!("body.mass={long}"),
+        ],
+        vec!["check".to_string(), long.clone()],
+        vec![
+            "check".to_string(),
+            "generic-car".into(),
+            "--set".into(),
+            "body.mass=1\n2".into(),
+        ],
+        vec!["check".to_string(), "no\nsuch\nfile".into()],
+    ] {
+        let a: Vec<&str> = args.iter().map(String::as_str).collect();
+        let r = vperf(&a);
+        assert_eq!(r.status, 2, "{args:?}: {}", r.stderr);
+        assert_eq!(r.stderr.lines().count(), 1, "{args:?}: {}", r.stderr);
+        assert!(!r.stderr.contains(&"a".repeat(61)), "{}", r.stderr);
+    }
+}
