@@ -311,7 +311,9 @@ impl Decimal {
         let step = match frac {
             // The last written digit's place: 10^(exp − decimals).
             Some(_) => 10f64.powi(exp.saturating_sub(frac_len.try_into().unwrap_or(i32::MAX))),
-            None if exponent.is_some() => 10f64.powi(exp),
+            // No decimal point, with or without an exponent (`7`, `1e5`):
+            // exact, as the documentation says; `1e5` against `190000` is
+            // a difference, not a rounding.
             None => 0.0,
         };
         Some(Decimal { value, step })
@@ -334,7 +336,8 @@ mod tests {
         assert_eq!(step("6000.0"), Some(0.1));
         assert_eq!(step("7"), Some(0.0));
         assert_eq!(step("1.5e3"), Some(100.0));
-        assert_eq!(step("25e-3"), Some(0.001));
+        assert_eq!(step("25e-3"), Some(0.0));
+        assert_eq!(step("1e5"), Some(0.0));
         for text in [
             "", "power", "inf", "NaN", "1.2.3", "-", ".", "1e", "0x10", " 1.0",
         ] {

@@ -232,3 +232,16 @@ fn completions_and_man_page_cover_every_command() {
     assert_eq!(vperf(&["man", "nosuch"]).status, 2);
     assert_eq!(vperf(&["completions", "tcsh"]).status, 2);
 }
+
+#[test]
+fn a_number_without_a_decimal_point_is_exact_also_with_an_exponent() {
+    let dir = crate::common::scratch("diff-exponent");
+    let (a, b) = (dir.join("a.csv"), dir.join("b.csv"));
+    std::fs::write(&a, "x\n1e5\n").unwrap();
+    std::fs::write(&b, "x\n190000\n").unwrap();
+    let r = crate::common::vperf(&["diff", a.to_str().unwrap(), b.to_str().unwrap()]);
+    assert_eq!(r.status, 1, "{}", r.stdout);
+    std::fs::write(&b, "x\n100000\n").unwrap();
+    let r = crate::common::vperf(&["diff", a.to_str().unwrap(), b.to_str().unwrap()]);
+    assert_eq!(r.status, 0, "{}", r.stdout);
+}
