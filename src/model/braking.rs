@@ -390,7 +390,9 @@ impl Vehicle {
         let ideal = ((b.l_r() + h * (mu + f)) / l).min(1.0);
         let limit = mu * w * c;
         let (brake_force, locks_first, front_brake_force) = match self.brakes.front_share {
-            None if lift < limit => (lift, LockUp::Front, lift),
+            // A CG within `f h` of the front axle lifts the rear at any
+            // braking force (`A_r < 0`): no force, never a negative one.
+            None if lift < limit => (lift.max(0.0), LockUp::Front, lift.max(0.0)),
             None => (limit, LockUp::Both, mu * (a_f + h * limit) / l),
             Some(phi) => {
                 debug_check("brake front share", phi, (0.0..=1.0).contains(&phi));
@@ -1072,6 +1074,22 @@ mod tests {
         let r = std::panic::catch_unwind(f);
         if cfg!(debug_assertions) {
             assert!(r.is_err(), "expected a debug assertion");
+        }
+    }
+
+    #[test]
+    fn braking_efficiency_is_never_negative_even_when_the_rear_lifts_at_once() {
+        // front_weight 0.999: l_f = 0.0026 m < f h = 0.012 · 0.55 m, so
+        // A_r = W (l_f − f h) < 0 and the rear lifts at any brake force.
+        let mut car = generic_car();
+        car.body.cg_to_front_axle = 0.001 * car.body.wheelbase;
+        for share in [None, Some(0.6)] {
+            car.brakes.front_share = share;
+            let a = car.lock_up(&Road::level(0.9), 0.0);
+            assert!(
+                a.braking_efficiency >= 0.0 && a.brake_force >= 0.0,
+                "{share:?}: {a:?}"
+            );
         }
     }
 
