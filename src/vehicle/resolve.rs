@@ -36,6 +36,9 @@ pub(crate) enum Bound {
     Slip,
     /// ≥ 1
     AtLeastOne,
+    /// A road vehicle's mass: from 1 g to 1,000 t (below, the forces are
+    /// noise; above, the weight overflows the arithmetic of a stop).
+    VehicleMass,
 }
 
 impl Bound {
@@ -47,6 +50,7 @@ impl Bound {
             Bound::Share => x > 0.0 && x <= 1.0,
             Bound::Slip => (0.0..1.0).contains(&x),
             Bound::AtLeastOne => x >= 1.0,
+            Bound::VehicleMass => (1e-3..=1e6).contains(&x),
         }
     }
     /// "a positive mass", "a fraction greater than 0 and at most 1".
@@ -58,6 +62,7 @@ impl Bound {
             Bound::Share => "a fraction greater than 0 and at most 1".into(),
             Bound::Slip => "a fraction of at least 0 and less than 1".into(),
             Bound::AtLeastOne => "a number of at least 1".into(),
+            Bound::VehicleMass => format!("a {noun} from 1 g to 1000 t"),
         }
     }
 }
@@ -69,6 +74,8 @@ pub(crate) fn describe(v: &Value) -> String {
         Value::Integer(i) => i.to_string(),
         Value::Float(f) if f.is_nan() => "nan".into(),
         Value::Float(f) if f.is_infinite() => if *f > 0.0 { "inf" } else { "-inf" }.into(),
+        // Very large or small numbers in exponent form, never 300 digits.
+        Value::Float(f) if *f != 0.0 && (f.abs() >= 1e15 || f.abs() < 1e-6) => format!("{f:e}"),
         Value::Float(f) => f.to_string(),
         Value::Boolean(b) => b.to_string(),
         Value::Datetime(d) => format!("the date-time {d}"),
@@ -368,7 +375,7 @@ pub(crate) fn vehicle(ctx: &Ctx, f: &schema::File) -> Result<Vehicle, VehicleErr
 }
 
 fn body_table(ctx: &Ctx, b: &schema::Body) -> Result<Body, VehicleError> {
-    let mass = ctx.required_quantity(&b.mass, "body.mass", Kind::Mass, Bound::Positive)?;
+    let mass = ctx.required_quantity(&b.mass, "body.mass", Kind::Mass, Bound::VehicleMass)?;
     let wheelbase = ctx.required_quantity(
         &b.wheelbase,
         "body.wheelbase",

@@ -197,13 +197,13 @@ fn non_positive_mass() {
     let t = edit("mass = ", "mass = -5");
     assert_eq!(
         err(&t),
-        "car.toml:5: body.mass: expected a positive mass such as 1400 or \"1400 kg\", found -5"
+        "car.toml:5: body.mass: expected a mass from 1 g to 1000 t such as 1400 or \"1400 kg\", found -5"
     );
     rejects(
         &edit("mass = ", "mass = \"0 kg\""),
         "mass =",
         "body.mass",
-        &["positive mass", "found \"0 kg\""],
+        &["mass from 1 g to 1000 t", "found \"0 kg\""],
     );
 }
 
@@ -679,7 +679,7 @@ fn missing_required_keys_name_the_table_line() {
         &edit("mass = ", ""),
         "[body]",
         "body.mass",
-        &["missing", "positive mass"],
+        &["missing", "mass from 1 g to 1000 t"],
     );
     rejects(
         &edit("efficiency", ""),
@@ -1379,7 +1379,7 @@ fn override_errors_name_the_set_key() {
     assert_eq!(e.exit_status(), 2);
     assert_eq!(
         e.to_string(),
-        "car.toml: --set body.mass: expected a positive mass such as 1400 or \"1400 kg\", found -5"
+        "car.toml: --set body.mass: expected a mass from 1 g to 1000 t such as 1400 or \"1400 kg\", found -5"
     );
     let e = parse_with(EXAMPLE, &["body.masss=5"])
         .unwrap_err()
@@ -1504,4 +1504,21 @@ fn no_panic_on_mangled_files_or_overrides() {
             let _ = parse_with(f, &[s, s]);
         }
     }
+}
+
+#[test]
+fn a_mass_no_road_vehicle_has_is_refused_with_its_range() {
+    // 1.7e308 kg overflowed the weight (a level road "could not hold the
+    // downhill grade"); 1e-7 kg made forces noise.
+    for (m, shown) in [("1.7e308", "found 1.7e308"), ("1e-7", "found 1e-7")] {
+        let r = crate::common::vperf(&["check", "generic-car", "--set", &format!("body.mass={m}")]);
+        assert_eq!(r.status, 2, "{}", r.stderr);
+        assert!(
+            r.stderr.contains("from 1 g to 1000 t") && r.stderr.contains(shown),
+            "{}",
+            r.stderr
+        );
+    }
+    let r = crate::common::vperf(&["check", "generic-car", "--set", "body.mass=1000000"]);
+    assert_eq!(r.status, 0, "{}", r.stderr);
 }
