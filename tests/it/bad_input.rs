@@ -206,27 +206,6 @@ fn a_device_that_refuses_the_table_leaves_no_plot_behind() {
     );
 }
 
-/// Runs vperf with `input` on standard input.
-fn with_stdin(args: &[&str], input: &[u8]) -> crate::common::Run {
-    use std::io::Write;
-    use std::process::{Command, Stdio};
-    let mut child = Command::new(env!("CARGO_BIN_EXE_vperf"))
-        .args(args)
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    // vperf may stop reading at its limit and exit: a broken pipe here is fine.
-    let _ = child.stdin.take().unwrap().write_all(input);
-    let out = child.wait_with_output().unwrap();
-    crate::common::Run {
-        status: out.status.code().unwrap_or(-1),
-        stdout: String::from_utf8_lossy(&out.stdout).into_owned(),
-        stderr: String::from_utf8_lossy(&out.stderr).into_owned(),
-    }
-}
-
 #[test]
 fn inputs_larger_than_the_limit_are_refused_without_being_read_whole() {
     let dir = scratch("too-large");
@@ -236,7 +215,7 @@ fn inputs_larger_than_the_limit_are_refused_without_being_read_whole() {
     let r = vperf(&["check", big.to_str().unwrap()]);
     assert_eq!(r.status, 2, "{}", r.stderr);
     assert!(r.stderr.contains("larger than 4 MiB"), "{}", r.stderr);
-    let r = with_stdin(&["check", "-"], &vec![0u8; 5_000_000]);
+    let r = crate::common::vperf_with_stdin(&["check", "-"], &vec![0u8; 5_000_000]);
     assert_eq!(r.status, 2, "{}", r.stderr);
     assert!(
         r.stderr.contains("standard input: larger than 4 MiB"),
@@ -271,7 +250,7 @@ fn text_that_is_not_utf8_is_an_invalid_input_from_a_file_or_standard_input() {
     let text = vperf::examples::find("generic-car").unwrap().text;
     let mut bytes = text.as_bytes().to_vec();
     bytes.extend_from_slice(b"\n# \xff\n");
-    let r = with_stdin(&["check", "-"], &bytes);
+    let r = crate::common::vperf_with_stdin(&["check", "-"], &bytes);
     assert_eq!(r.status, 2, "{}", r.stderr);
     assert!(
         r.stderr.contains("<stdin>:") && r.stderr.contains("not UTF-8"),

@@ -215,27 +215,10 @@ fn help_has_an_example_for_every_command() {
 
 #[test]
 fn vehicle_from_standard_input() {
-    use std::io::Write;
-    use std::process::{Command, Stdio};
     let text = vperf::examples::find("mustang-1989").unwrap().text;
-    let mut child = Command::new(env!("CARGO_BIN_EXE_vperf"))
-        .args(["topspeed", "-"])
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .spawn()
-        .unwrap();
-    child
-        .stdin
-        .take()
-        .unwrap()
-        .write_all(text.as_bytes())
-        .unwrap();
-    let out = child.wait_with_output().unwrap();
-    assert!(out.status.success());
-    assert_eq!(
-        String::from_utf8(out.stdout).unwrap(),
-        vperf(&["topspeed", "mustang-1989"]).stdout
-    );
+    let r = crate::common::vperf_with_stdin(&["topspeed", "-"], text.as_bytes());
+    assert_eq!(r.status, 0, "{}", r.stderr);
+    assert_eq!(r.stdout, vperf(&["topspeed", "mustang-1989"]).stdout);
 }
 
 #[test]
