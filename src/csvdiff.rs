@@ -134,8 +134,10 @@ impl Comparison {
                     left,
                     right,
                 } => s.push_str(&format!(
-                    "  row {row} ({key_name}={}), column {column}: {} vs {}\n",
+                    "  row {row} ({}={}), column {}: {} vs {}\n",
+                    shown(key_name),
                     shown(key),
+                    shown(column),
                     shown(left),
                     shown(right)
                 )),
@@ -149,11 +151,13 @@ impl Comparison {
 }
 
 /// A cell as the report shows it; an empty cell must stay visible.
-fn shown(cell: &str) -> &str {
+/// A cell as the report shows it: `(empty)`, or quoted on one line and at
+/// most 60 characters (a 50 MB cell is not echoed whole).
+fn shown(cell: &str) -> String {
     if cell.is_empty() {
-        "(empty)"
+        "(empty)".into()
     } else {
-        cell
+        crate::error::quoted(cell)
     }
 }
 
@@ -473,6 +477,17 @@ mod tests {
              \x20 row 2 (speed_kmh=1.00), column gear1_N: 4990.1 vs 4980.0\n\
              \x20 row 3 (speed_kmh=2.00), column gear1_N: (empty) vs 12.5\n"
         );
+    }
+
+    #[test]
+    fn a_long_or_multi_line_cell_is_reported_quoted_and_short() {
+        let a = format!("k,t\n1,\"{}\"\n", "x".repeat(5000));
+        let b = "k,t\n1,\"two\nlines\"\n";
+        let c = compare(&a, b, &Tolerance::default()).unwrap();
+        let r = c.report("a", "b", 10);
+        assert_eq!(r.lines().count(), 2, "{r}");
+        assert!(r.len() < 200, "{r}");
+        assert!(r.contains("two\\nlines"), "{r}");
     }
 
     #[test]
