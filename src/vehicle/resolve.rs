@@ -388,6 +388,18 @@ fn body_table(ctx: &Ctx, b: &schema::Body) -> Result<Body, VehicleError> {
         Kind::Length,
         Bound::Positive,
     )?;
+    // Braking at μ = 1 unloads the rear axle by W h / L: with the CG as
+    // high as the wheelbase is long the vehicle tips over its front axle
+    // before it can brake on a dry road. Road vehicles have h / L below
+    // about 0.5.
+    if cg_height >= wheelbase {
+        return Err(ctx.invalid(
+            "body.cg_height",
+            format!(
+                "a CG as high as the wheelbase is long tips the vehicle over its front axle when it brakes on a dry road: expected a height less than the wheelbase ({wheelbase} m), found {cg_height} m"
+            ),
+        ));
+    }
     let cg_to_front_axle = match (&b.front_weight, &b.cg_to_front_axle) {
         (Some(_), None) => {
             // front_weight = l_r / L, so l_f = (1 − front_weight) L.

@@ -1522,3 +1522,25 @@ fn a_mass_no_road_vehicle_has_is_refused_with_its_range() {
     let r = crate::common::vperf(&["check", "generic-car", "--set", "body.mass=1000000"]);
     assert_eq!(r.status, 0, "{}", r.stderr);
 }
+
+#[test]
+fn a_cg_as_high_as_the_wheelbase_is_long_is_refused() {
+    // h ≥ L tips the vehicle over its front axle when it brakes at μ = 1;
+    // such a file made the slip model run for minutes.
+    let r = crate::common::vperf(&[
+        "check",
+        "generic-car",
+        "--set",
+        "body.cg_height=3",
+        "--set",
+        "body.wheelbase=0.5",
+    ]);
+    assert_eq!(r.status, 2, "{}", r.stderr);
+    assert!(
+        r.stderr.contains("body.cg_height") && r.stderr.contains("tips the vehicle"),
+        "{}",
+        r.stderr
+    );
+    let r = crate::common::vperf(&["check", "generic-car", "--set", "body.cg_height=2.59"]);
+    assert_eq!(r.status, 0, "{}", r.stderr);
+}
