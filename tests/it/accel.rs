@@ -2,32 +2,12 @@
 //! elasticity run, US units, the 1/a table, unreachable marks, the vehicle
 //! that cannot move off, and bad options.
 
-use crate::common::{column, csv_rows, vperf, Run};
+use crate::common::{column, csv_rows, json, nums, ok, vperf};
 use serde_json::Value;
 use vperf::model::accel::AccelOptions;
 use vperf::model::fixtures::generic_car;
 use vperf::model::surface;
 use vperf::model::Road;
-
-fn ok(args: &[&str]) -> Run {
-    let r = vperf(args);
-    assert_eq!(r.status, 0, "vperf {args:?}: {}", r.stderr);
-    r
-}
-
-fn json(args: &[&str]) -> Value {
-    let mut a = args.to_vec();
-    a.push("--json");
-    let r = ok(&a);
-    serde_json::from_str(&r.stdout).unwrap()
-}
-
-fn nums(text: &str, name: &str) -> Vec<f64> {
-    column(text, name)
-        .into_iter()
-        .map(|x| x.unwrap_or_else(|| panic!("empty cell in {name}")))
-        .collect()
-}
 
 fn dry() -> Road {
     Road::level(surface::surface("dry").unwrap().peak_mu())

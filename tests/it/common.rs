@@ -73,3 +73,25 @@ pub fn column(text: &str, name: &str) -> Vec<Option<f64>> {
         .unwrap_or_else(|| panic!("no column {name} in {:?}", rows[0]));
     rows[1..].iter().map(|r| r[i].parse().ok()).collect()
 }
+
+/// A run that must succeed.
+pub fn ok(args: &[&str]) -> Run {
+    let r = vperf(args);
+    assert_eq!(r.status, 0, "vperf {args:?}: {}", r.stderr);
+    r
+}
+
+/// The JSON document of a run that must succeed (`--json` is added).
+pub fn json(args: &[&str]) -> serde_json::Value {
+    let mut a = args.to_vec();
+    a.push("--json");
+    serde_json::from_str(&ok(&a).stdout).unwrap()
+}
+
+/// The column `name` of a CSV as numbers, every cell filled.
+pub fn nums(text: &str, name: &str) -> Vec<f64> {
+    column(text, name)
+        .into_iter()
+        .map(|x| x.unwrap_or_else(|| panic!("empty cell in {name}")))
+        .collect()
+}

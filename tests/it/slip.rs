@@ -4,27 +4,7 @@
 //! scaling, agreement with the quasi-static run without wheel spin, and bad
 //! options.
 
-use crate::common::{column, scratch, vperf, Run};
-use serde_json::Value;
-
-fn ok(args: &[&str]) -> Run {
-    let r = vperf(args);
-    assert_eq!(r.status, 0, "vperf {args:?}: {}", r.stderr);
-    r
-}
-
-fn json(args: &[&str]) -> Value {
-    let mut a = args.to_vec();
-    a.push("--json");
-    serde_json::from_str(&ok(&a).stdout).unwrap()
-}
-
-fn nums(text: &str, name: &str) -> Vec<f64> {
-    column(text, name)
-        .into_iter()
-        .map(|x| x.unwrap_or_else(|| panic!("empty cell in {name}")))
-        .collect()
-}
+use crate::common::{column, json, nums, ok, scratch, vperf};
 
 /// Saab 9-3 data from its bundled file: rolling radius of a 215/55R16
 /// (0.2032 + 0.11825 m), f, mass, gear ratios, final drive.
