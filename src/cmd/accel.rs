@@ -821,34 +821,13 @@ fn check_gear(v: &Vehicle, plan: &Plan) -> Result<()> {
 /// The core's reason in the display units of `--units` (the core speaks
 /// SI, and km/h where it must print a speed).
 fn describe(e: &AccelError, u: UnitSystem) -> String {
-    let speed = |v: f64| {
+    e.describe(|v| {
         format!(
             "{:.1} {}",
             Quantity::Speed.convert(v, u),
             speed_unit_name(u)
         )
-    };
-    match *e {
-        AccelError::HeldGearOutOfRange {
-            gear,
-            speed: v,
-            engine_rpm,
-        } => format!(
-            "gear {} cannot run at the start speed {}: the engine would turn {engine_rpm:.0} rpm, \
-             outside its usable range",
-            gear + 1,
-            speed(v)
-        ),
-        AccelError::NoGear { speed: v } => {
-            format!("no gear can run at the start speed {}", speed(v))
-        }
-        AccelError::NoAcceleration { speed: v, gear } => format!(
-            "the vehicle cannot accelerate from {} in gear {} (at or above its top speed on this road)",
-            speed(v),
-            gear + 1
-        ),
-        _ => e.to_string(),
-    }
+    })
 }
 
 /// An error of the core that is the user's to fix, with the option named.

@@ -332,39 +332,45 @@ pub enum AccelError {
     },
 }
 
-impl fmt::Display for AccelError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let kmh = |v: f64| v * 3.6;
+impl AccelError {
+    /// The reason as one sentence, speeds written by `speed` (m/s in, text
+    /// out): the command line passes its display units; [`fmt::Display`]
+    /// writes km/h.
+    pub fn describe(&self, speed: impl Fn(f64) -> String) -> String {
         match *self {
-            AccelError::HeldGearOutOfRange { gear, speed, engine_rpm } => write!(
-                f,
-                "gear {} cannot run at the start speed {:.1} km/h: the engine would turn {engine_rpm:.0} rpm, \
+            AccelError::HeldGearOutOfRange {
+                gear,
+                speed: v,
+                engine_rpm,
+            } => format!(
+                "gear {} cannot run at the start speed {}: the engine would turn {engine_rpm:.0} rpm, \
                  outside its usable range",
                 gear + 1,
-                kmh(speed)
+                speed(v)
             ),
-            AccelError::NoGear { speed } => {
-                write!(f, "no gear can run at the start speed {:.1} km/h", kmh(speed))
+            AccelError::NoGear { speed: v } => {
+                format!("no gear can run at the start speed {}", speed(v))
             }
-            AccelError::CannotMoveOff { grade } => write!(
-                f,
+            AccelError::CannotMoveOff { grade } => format!(
                 "the vehicle cannot move off from rest on a {:.1} % grade on this surface",
                 grade * 100.0
             ),
-            AccelError::NoAcceleration { speed, gear } => write!(
-                f,
-                "the vehicle cannot accelerate from {:.1} km/h in gear {} (at or above its top speed on this road)",
-                kmh(speed),
+            AccelError::NoAcceleration { speed: v, gear } => format!(
+                "the vehicle cannot accelerate from {} in gear {} (at or above its top speed on this road)",
+                speed(v),
                 gear + 1
             ),
-            AccelError::InvalidVehicle => {
-                write!(f, "the vehicle and road give no finite acceleration (check mass, tyre radius, drag and wind for extreme values)")
-            }
-            AccelError::NonFinite { time } => write!(
-                f,
+            AccelError::InvalidVehicle => "the vehicle and road give no finite acceleration (check mass, tyre radius, drag and wind for extreme values)".into(),
+            AccelError::NonFinite { time } => format!(
                 "the motion became non-finite at t = {time:.3} s (check the drag, rolling resistance and wind for extreme values)"
             ),
         }
+    }
+}
+
+impl fmt::Display for AccelError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.describe(|v| format!("{:.1} km/h", v * 3.6)))
     }
 }
 
