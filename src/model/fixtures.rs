@@ -1,4 +1,4 @@
-//! Vehicles built in code, for tests and benchmarks of the core. They are the
+//! Vehicles built in code, for tests of the core. They are the
 //! bundled example files (`vperf examples`), so a test's hand calculation can
 //! be checked against the numbers printed there.
 

@@ -17,7 +17,7 @@
 //!   its [`run::Trajectory`].
 //! - `numeric` (crate-private): roots, maximisation, linear systems, quadrature, RK4,
 //!   event location and interpolation, shared by every model.
-//! - [`fixtures`]: two vehicles in code, for tests and benchmarks.
+//! - [`fixtures`]: two vehicles in code, for tests.
 
 pub mod accel;
 pub mod adhesion;
